@@ -17,9 +17,9 @@ from rpf.errors import (
     UnknownRobotError,
 )
 from rpf.robot import Inertial, Motor, Robot
-from rpf.robots_io import list_robots, load_robot
-from rpf.robots_save import save
-from rpf.urdf import to_urdf
+from rpf.formats.toml_read import list_robots, load_robot
+from rpf.formats.toml_write import save
+from rpf.formats.urdf import to_urdf
 
 __version__ = "0.1.0"
 
@@ -40,13 +40,17 @@ _LAZY_MODULES = {
     "model",
     "transforms",
     "units",
-    "opw",
-    "robots_io",
-    "urdf",
+    "formats",
     "robot",
     "errors",
 }
 _LAZY_FUNCS = {"build_model": "model", "load_example_robot": "model"}
+# file formats live in rpf.formats; these short names stay as they were
+_FORMAT_MODULES = {
+    "opw": "rpf.formats.opw",
+    "urdf": "rpf.formats.urdf",
+    "robots_io": "rpf.formats.toml_read",
+}
 
 __all__ = [
     "Inertial",
@@ -69,6 +73,8 @@ __all__ = [
 def __getattr__(name: str):
     if name in _LAZY_MODULES:
         return importlib.import_module(f"rpf.{name}")
+    if name in _FORMAT_MODULES:
+        return importlib.import_module(_FORMAT_MODULES[name])
     if name in _LAZY_FUNCS:
         return getattr(importlib.import_module(f"rpf.{_LAZY_FUNCS[name]}"), name)
     raise AttributeError(f"module 'rpf' has no attribute {name!r}")

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rpf.robot import Robot
-from rpf.urdf import to_urdf
+from rpf.formats.urdf import to_urdf
 
 
 def forward_kinematics(robot: Robot, q) -> np.ndarray:

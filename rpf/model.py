@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from rpf.robot import Robot
-from rpf.urdf import to_urdf
+from rpf.formats.urdf import to_urdf
 
 END_FRAME: str = "tool0"
 """Frame of ``robot.fk`` in every model built by ``build_model``."""

@@ -279,7 +279,7 @@ class Robot:
         of a reversed joint, so ABB and KUKA arms come out in the forms of
         ``docs/conventions.md`` (PUMA type) and a reversed joint 3 makes a Fanuc type.
         """
-        from rpf.opw import dh_from_opw
+        from rpf.formats.opw import dh_from_opw
 
         dh = dh_from_opw(a1, a2, b, c1, c2, c3, c4, offsets, sign_corrections)
         if "tool" in extra:

@@ -227,7 +227,7 @@ def test_dcmotor_validation():
 
 
 def test_library_puma560_thesis_matches_table_6_1():
-    rpf_io = pytest.importorskip("rpf.robots_io")
+    rpf_io = pytest.importorskip("rpf.formats.toml_read")
     if "puma560_thesis" not in rpf_io.list_robots():
         pytest.skip("robots/puma560_thesis.toml not written yet (issue: robot library)")
     ms = motors_of(rpf_io.load_robot("puma560_thesis"))

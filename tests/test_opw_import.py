@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from rpf import Robot
-from rpf.opw import opw_flange_pose
+from rpf.formats.opw import opw_flange_pose
 from rpf.transforms import rot_x, rot_y, rot_z, rotation_angle_between
 from rpf.refdata import opw_cases
 

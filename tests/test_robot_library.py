@@ -21,7 +21,7 @@ import pytest
 import rpf
 from rpf import Robot
 from rpf.refdata import opw_cases
-from rpf.robots_io import robot_path
+from rpf.formats.toml_read import robot_path
 from rpf.transforms import rot_x, rot_y, rot_z
 
 DEG = np.pi / 180.0
@@ -374,7 +374,7 @@ def test_peer_robot_file_reproduces_peer_end_frames(name, peer):
 
 # --- the file-format page -----------------------------------------------------------
 def test_robot_files_doc_examples_load():
-    from rpf.robots_io import robot_from_dict
+    from rpf.formats.toml_read import robot_from_dict
 
     doc = Path(__file__).resolve().parent.parent / "docs" / "robot_files.md"
     blocks = re.findall(r"```toml\n(.*?)```", doc.read_text(encoding="utf-8"), re.S)

@@ -7,7 +7,7 @@ import pytest
 
 import rpf
 from rpf import RobotFileError, UnknownRobotError
-from rpf.robots_io import load_file, robot_from_dict
+from rpf.formats.toml_read import load_file, robot_from_dict
 
 ATOL_POS_M = 1e-12
 ATOL_REL = 1e-12

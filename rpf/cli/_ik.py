@@ -6,7 +6,7 @@ import numpy as np
 
 from rpf import transforms as tf
 from rpf.cli._common import add_robot_argument, dump_json, print_table
-from rpf.robots_io import load_robot
+from rpf.formats.toml_read import load_robot
 
 
 def register(subparsers) -> None:

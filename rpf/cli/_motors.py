@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from rpf.cli._common import add_robot_argument, dump_json, print_table
-from rpf.robots_io import load_robot
+from rpf.formats.toml_read import load_robot
 from rpf.units import RPM_PER_RAD_S
 
 # Kept in step with rpf.sim.CONTROLLERS / FEEDFORWARDS (not imported: the CLI stays

@@ -9,8 +9,8 @@ import numpy as np
 
 from rpf.cli._common import add_robot_argument, dump_json, print_table, q_rad_from_args
 from rpf.errors import NotRPFError
-from rpf.robots_io import list_robots, load_robot, robot_path
-from rpf.urdf import to_urdf
+from rpf.formats.toml_read import list_robots, load_robot, robot_path
+from rpf.formats.urdf import to_urdf
 
 
 def _classify(robot) -> tuple[str, str]:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rpf.cli._common import add_robot_argument, dump_json, print_table, q_rad_from_args
-from rpf.robots_io import load_robot
+from rpf.formats.toml_read import load_robot
 
 
 def register(subparsers) -> None:

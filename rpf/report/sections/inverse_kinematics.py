@@ -8,7 +8,7 @@ from rpf import ik
 from rpf.report import Erratum, Section, md_table
 from rpf.report.sections import _ik_checks as chk
 from rpf.report.sections import _thesis_ik_data as data
-from rpf.robots_io import load_robot
+from rpf.formats.toml_read import load_robot
 
 ORDER = 20
 TITLE = "Inverse kinematics"

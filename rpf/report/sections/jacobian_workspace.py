@@ -9,7 +9,7 @@ from rpf import singularity as sing
 from rpf import workspace as ws
 from rpf.report import Erratum, Section, md_table
 from rpf.report.sections import _thesis_ik_data as data
-from rpf.robots_io import list_robots, load_robot
+from rpf.formats.toml_read import list_robots, load_robot
 
 ORDER = 30
 TITLE = "Jacobian, singularities and workspace"

@@ -7,7 +7,7 @@ import numpy as np
 from rpf.errors import NotRPFError
 from rpf.kinematics import arm_geometry
 from rpf.report import Erratum, Section, md_table
-from rpf.robots_io import list_robots, load_robot
+from rpf.formats.toml_read import list_robots, load_robot
 
 ORDER = 10
 TITLE = "Robot models"

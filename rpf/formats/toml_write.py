@@ -1,7 +1,7 @@
-"""Writing robot files: ``dumps`` and ``save`` (layer 1), the inverse of ``robots_io``.
+"""Writing robot files: ``dumps`` and ``save`` (layer 1), the inverse of ``toml_read``.
 
 A saved file is in D-H form, lengths in mm and angles in degrees, and loads back with
-``rpf.robots_io.load_file`` to the same robot (up to the round-off of mm and degrees).
+``rpf.formats.toml_read.load_file`` to the same robot (up to the round-off of mm and degrees).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import numpy as np
 
 from rpf import transforms as tf
 from rpf.robot import Robot
-from rpf.robots_io import MOTOR_KEYS
+from rpf.formats.toml_read import MOTOR_KEYS
 
 
 def _fmt(x) -> str:
