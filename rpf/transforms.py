@@ -17,15 +17,21 @@ GIMBAL_TOL: float = 1e-12
 def check_finite(x, name: str, shape: tuple | None = None) -> np.ndarray:
     """Return ``x`` as a float array, raising ValueError on NaN/inf or a wrong shape.
 
+    Complex input raises TypeError (its imaginary part would be dropped silently).
+
     ``shape`` may contain ``None`` for a free dimension and ``...`` as its first entry
     for any number of leading (batch) axes.
     """
     try:
-        arr = np.asarray(x, dtype=float)
+        arr = np.asarray(x)
+        real = arr.dtype.kind != "c"
+        arr = arr.astype(float, copy=False) if real else arr
     except (TypeError, ValueError) as exc:
         raise TypeError(
             f"{name} must be a numeric array, got {type(x).__name__}"
         ) from exc
+    if not real:  # astype(float) would drop the imaginary part with only a warning
+        raise TypeError(f"{name} must be real, got complex values {arr!r}")
     if shape is not None:
         want = tuple(shape)
         if want and want[0] is Ellipsis:
