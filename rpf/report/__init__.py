@@ -28,6 +28,7 @@ class Erratum:
     where: str  # e.g. "thesis Appendix A, J11"
     printed: str  # what the seed says
     correct: str  # what rpf implements, with the evidence
+    kind: str = "error"  # or "deliberate simplification", "text-extraction artefact"
 
 
 @dataclass(frozen=True)
@@ -102,8 +103,9 @@ def discover_sections() -> list:
 def _errata_markdown(errata: list[tuple[str, Erratum]]) -> str:
     if not errata:
         return "No errata were recorded.\n"
-    rows = [[sec, e.where, e.printed, e.correct] for sec, e in errata]
-    return md_table(["section", "where", "printed in the seed", "correct (rpf)"], rows)
+    rows = [[sec, e.where, e.kind, e.printed, e.correct] for sec, e in errata]
+    headers = ["section", "where", "kind", "printed in the seed", "correct (rpf)"]
+    return md_table(headers, rows)
 
 
 def _html(markdown_text: str, out_dir: Path) -> str:
