@@ -1,19 +1,40 @@
-"""The main job: ``rpf reproduce`` regenerates every table and figure of both seeds."""
+"""The main job: ``rpf reproduce`` regenerates every table and figure of both seeds.
+
+It prints a line per section on stderr as the section starts and ends (with its time)
+and progress bars for long steps; ``-q/--quiet`` silences them. The section names of
+``--only`` and the output folder are checked before any long work.
+"""
 
 from __future__ import annotations
 
+import sys
+
 
 def _cmd_reproduce(args) -> int:
-    from rpf.report import reproduce
+    from rpf.report import ReportSectionError, reproduce
 
-    path = reproduce(args.out, quick=args.quick, only=args.only)
+    try:
+        path = reproduce(
+            args.out, quick=args.quick, only=args.only, progress=not args.quiet
+        )
+    except ReportSectionError as exc:  # the tracebacks are in the report
+        print(f"rpf reproduce: error: {exc}", file=sys.stderr)
+        return 1
     print(f"wrote {path} and {path.with_suffix('.html')}")
     return 0
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("reproduce", help="write the reproduction report")
-    p.add_argument("--out", default="report", help="output folder (default: report)")
+    p = subparsers.add_parser(
+        "reproduce",
+        help="write the reproduction report",
+        description="Regenerate every table and figure of the thesis and the paper "
+        "into OUT/report.md and OUT/report.html (one self-contained file).",
+    )
+    p.add_argument(
+        "-o", "--out", default="report", metavar="PATH",
+        help="output folder (default: report)",
+    )
     p.add_argument(
         "--quick",
         action="store_true",
@@ -24,5 +45,9 @@ def register(subparsers) -> None:
         nargs="+",
         metavar="SECTION",
         help="section module names, e.g. robot_models inverse_kinematics",
+    )
+    p.add_argument(
+        "-q", "--quiet", action="store_true",
+        help="no progress lines or bars on stderr",
     )
     p.set_defaults(func=_cmd_reproduce)
