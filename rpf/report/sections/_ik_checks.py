@@ -12,6 +12,8 @@ PEER_SELF_TOL = 1e-6  # a peer solution reproduces its own pose [m], [rad]
 MATCH_TOL_RAD = 1e-6
 SINGULAR_SIN5 = 1e-6
 QUICK_PEER_CASES = 256
+LIMIT_SLACK_RAD = 1e-12
+"""Round-off slack [rad] on a joint limit, the same as `rpf.ik.within_limits`."""
 
 
 def pose_from_printed(pose: dict) -> np.ndarray:
@@ -27,6 +29,24 @@ def fk_residual(robot: Robot, q: np.ndarray, T: np.ndarray) -> tuple[float, floa
     e_rot = float(np.max(tf.rotation_angle_between(Tq[..., :3, :3], T[..., :3, :3]),
                          initial=0.0))
     return e_pos, e_rot
+
+
+def rows_in_limits(robot: Robot, sol) -> np.ndarray:
+    """Which rows of one `solve` result fit the joint limits (a 2 pi copy counts).
+
+    Uses `rpf.ik.within_limits`; invalid rows are False.
+    """
+    return np.isin(np.arange(sol.q.shape[0]), ik.within_limits(robot, sol).branch)
+
+
+def joints_outside(robot: Robot, q: np.ndarray) -> list[int]:
+    """1-based joints of q [rad] with no 2 pi copy inside the limits."""
+    out = []
+    for j, v in enumerate(q):
+        k = np.ceil((robot.lower[j] - LIMIT_SLACK_RAD - v) / (2 * np.pi))
+        if v + 2 * np.pi * k > robot.upper[j] + LIMIT_SLACK_RAD:
+            out.append(j + 1)
+    return out
 
 
 def _alpha(K) -> np.ndarray:
@@ -168,3 +188,11 @@ def peer_summary(quick: bool = False) -> list[dict]:
                      "peer_self_consistent": n_peer_ok, "peer_found": n_found,
                      "true_found": n_true})
     return rows
+
+
+def limits_text(robot: Robot, q: np.ndarray) -> str:
+    """"yes" when q [rad] fits the joint limits, else "no: q1, q2" naming the joints."""
+    if not np.all(np.isfinite(q)):
+        return ""
+    bad = joints_outside(robot, q)
+    return "yes" if not bad else "no: " + ", ".join(f"q{j}" for j in bad)

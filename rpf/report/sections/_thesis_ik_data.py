@@ -1,11 +1,13 @@
 """Thesis data the IK report section compares against.
 
-Provenance: Djuric 2007 PhD thesis (seed 002): Table 2.9 (ABB IRB 1400 path poses),
-Tables 2.10-2.14 (its joint solutions, degrees, columns in the order of
+Provenance: Djuric 2007 PhD thesis, University of Windsor: Table 2.9 (ABB IRB 1400
+path poses), Tables 2.10-2.14 (its joint solutions, degrees, columns in the order of
 ``rpf.ik.BRANCHES``), Table 2.15 (Fanuc ARC Mate 120iL path poses; its D-H table is
-printed only inside Figure 2.28 and was recovered from the poses, see the project's
-reference notes) and Table 6.2 (PUMA 560 path joint values, degrees). Lengths in mm,
-as printed. Private module (leading underscore): not a report section.
+printed only inside Figure 2.28 and is given in ``robots/fanuc_arcmate120il.toml``),
+Tables 2.16-2.20 (the ARC Mate 120iL joint solutions of points 2-6, degrees, columns
+as printed under the header (A, E, W) in ``rpf.ik.BRANCHES`` order) and Table 6.2
+(PUMA 560 path joint values, degrees). Lengths in mm, as printed. Private module
+(leading underscore): not a report section.
 """
 
 from __future__ import annotations
@@ -96,13 +98,60 @@ ARCMATE_POSES: dict[int, dict[str, tuple[float, ...]]] = {
 }
 """Table 2.15: Fanuc ARC Mate 120iL path poses."""
 
-ARCMATE_DH = {  # Figure 2.28 (recovered), mm and deg
-    "alpha_deg": (-90.0, 180.0, 90.0, -90.0, 90.0, 0.0),
-    "d_mm": (700.0, 0.0, 0.0, 813.0, 0.0, 100.0),
-    "a_mm": (200.0, 800.0, 75.0, 0.0, 0.0, 0.0),
-    "offset_deg": (0.0, -90.0, 0.0, 0.0, 0.0, 0.0),
+ARCMATE_SOLUTIONS_DEG: dict[int, tuple[tuple[float, ...], ...]] = {
+    2: (
+        (-171.8218, -81.7163, 84.7293, 0.0, 103.5543, -177.2633),
+        (-171.8218, -81.7163, 84.7293, 0.0, 103.5543, -177.2633),
+        (8.1782, 39.1914, 5.9263, 180.0, 56.7349, -177.2633),
+        (8.1782, 118.9525, 163.5324, 180.0, 134.5799, -177.2633),
+        (-171.8218, -81.7163, 84.7293, 180.0, -103.5543, 2.7367),
+        (-171.8218, -81.7163, 84.7293, 180.0, -103.5543, 2.7367),
+        (8.1782, 39.1914, 5.9263, 0.0, -56.7349, 2.7367),
+        (8.1782, 118.9525, 163.5324, 0.0, -134.5799, 2.7367),
+    ),
+    3: (
+        (179.8743, -81.6802, 84.7293, 0.0, 103.5905, 175.1117),
+        (179.8743, -81.6802, 84.7293, 0.0, 103.5905, 175.1117),
+        (-0.1257, 38.7306, 5.1435, 180.0, 56.4129, 175.1117),
+        (-0.1257, 119.2879, 164.3152, 180.0, 135.0273, 175.1117),
+        (179.8743, -81.6802, 84.7293, 180.0, -103.5905, -4.8883),
+        (179.8743, -81.6802, 84.7293, 180.0, -103.5905, -4.8883),
+        (-0.1257, 38.7306, 5.1435, 0.0, -56.4129, -4.8883),
+        (-0.1257, 119.2879, 164.3152, 0.0, -135.0273, -4.8883),
+    ),
+    4: (
+        (172.8046, -75.9132, 95.8612, 0.0, 98.2255, 156.3917),
+        (172.8046, -87.1588, 73.5974, 0.0, 109.2438, 156.3917),
+        (-7.1954, 36.9555, 2.1492, 180.0, 55.1937, 156.3917),
+        (-7.1954, 120.5599, 167.3095, 180.0, 136.7496, 156.3917),
+        (172.8046, -75.9132, 95.8612, 180.0, -98.2255, -23.6083),
+        (172.8046, -87.1588, 73.5974, 180.0, -109.2438, -23.6083),
+        (-7.1954, 36.9555, 2.1492, 0.0, -55.1937, -23.6083),
+        (-7.1954, 120.5599, 167.3095, 0.0, -136.7496, -23.6083),
+    ),
+    5: (
+        (170.3793, -68.0757, 111.002, 0.0, 90.9223, 153.5417),
+        (170.3793, -94.6206, 58.4566, 0.0, 116.9229, 153.5417),
+        (-9.6207, 34.7758, -1.4792, 180.0, 53.7451, 153.5417),
+        (-9.6207, 122.0759, 170.9379, 180.0, 138.8621, 153.5417),
+        (170.3793, -68.0757, 111.002, 180.0, -90.9223, -26.4583),
+        (170.3793, -94.6206, 58.4566, 180.0, -116.9229, -26.4583),
+        (-9.6207, 34.7758, -1.4792, 0.0, -53.7451, -26.4583),
+        (-9.6207, 122.0759, 170.9379, 0.0, -138.8621, -26.4583),
+    ),
+    6: (
+        (-180.0, -31.6643, 129.3129, 180.0, -19.0229, 0.0),
+        (-180.0, -76.726, 40.1458, 180.0, -63.1282, 0.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.0, 85.793, 169.4587, 0.0, -83.6657, 0.0),
+        (-180.0, -31.6643, 129.3129, 0.0, 19.0229, -180.0),
+        (-180.0, -76.726, 40.1458, 0.0, 63.1282, -180.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.0, 85.793, 169.4587, 180.0, 83.6657, -180.0),
+    ),
 }
-"""Fallback D-H table while ``robots/fanuc_arcmate120il.toml`` is absent."""
+"""Tables 2.16-2.20 (points 2-6): the eight printed solutions [deg], one tuple per
+printed column (1..8, labelled (A, E, W) as in ``rpf.ik.BRANCHES``), q1..q6."""
 
 PUMA_TABLE_6_2_DEG: tuple[tuple[float, ...], ...] = (  # points 1..9, theta1..theta6
     (11.176, 0.777, 29.244, 0.0, 59.979, 11.176),
@@ -116,10 +165,3 @@ PUMA_TABLE_6_2_DEG: tuple[tuple[float, ...], ...] = (  # points 1..9, theta1..th
     (-1.822, -8.37, 49.202, 0.0, 49.167, -1.822),
 )
 """Table 6.2: PUMA 560 path joint values [deg] as printed."""
-
-PUMA_DH = {  # Figures 5.4/5.5, mm and deg, no offsets
-    "alpha_deg": (-90.0, 0.0, 90.0, -90.0, 90.0, 0.0),
-    "d_mm": (0.0, 149.09, 0.0, 433.07, 0.0, 56.25),
-    "a_mm": (0.0, 431.8, -20.32, 0.0, 0.0, 0.0),
-}
-"""Fallback D-H table while ``robots/puma560_thesis.toml`` is absent."""

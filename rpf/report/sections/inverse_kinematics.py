@@ -6,6 +6,7 @@ import numpy as np
 
 from rpf import ik
 from rpf.report import Erratum, Section, md_table
+from rpf.report.sections import _arcmate_ik as arcmate
 from rpf.report.sections import _ik_checks as chk
 from rpf.report.sections import _thesis_ik_data as data
 from rpf.formats.toml_read import load_robot
@@ -54,11 +55,11 @@ def _irb_tables(robot) -> tuple[str, list[list]]:
             cells = [f"{q_deg[k, j]:.4f} / {printed[col, j]:.4f} ({diff[j]:.4f})"
                      for j in range(6)]
             rows.append([col + 1, _label(ik.BRANCHES[col]), _label(sol.config[k]),
-                         *cells])
+                         *cells, chk.limits_text(robot, sol.q[k])])
         parts.append(f"**Point {point}** (thesis Table 2.{8 + point}); cells: rpf / "
                      "thesis (absolute difference), degrees\n\n")
         parts.append(md_table(["col", "thesis A, E, W", "rpf A, E, W", "q1", "q2",
-                               "q3", "q4", "q5", "q6"], rows))
+                               "q3", "q4", "q5", "q6", "rpf within limits"], rows))
         e_pos, e_rot = chk.fk_residual(robot, sol.solutions, T)
         summary.append([point, int(sol.n_valid), f"{worst15:.4f}", f"{worst6:.3f}",
                         f"{n_label}/8", f"{e_pos:.1e}", f"{e_rot:.1e}"])
@@ -74,26 +75,25 @@ def _irb_figure(ctx, robot) -> str:
     fig = axes[0].figure
     fig.suptitle("ABB IRB 1400, Table 2.9 point 1: the eight (A, E, W) configurations")
     path = ctx.save_figure(fig, "ik_irb1400_point1_configurations")
-    rows = [[i + 1, _label(c), *(f"{x:.4f}" for x in np.rad2deg(q))]
+    rows = [[i + 1, _label(c), *(f"{x:.4f}" for x in np.rad2deg(q)),
+             chk.limits_text(robot, q)]
             for i, (c, q) in enumerate(zip(sol.config, sol.q, strict=True))]
-    return (md_table(["#", "A, E, W", "q1", "q2", "q3", "q4", "q5", "q6"], rows)
+    return (md_table(["#", "A, E, W", "q1", "q2", "q3", "q4", "q5", "q6",
+                      "within limits"], rows)
             + f"\n![IRB 1400 point 1, eight configurations]({path})\n")
 
 
-def _arcmate(robot) -> str:
-    rows = []
-    for point, pose in sorted(data.ARCMATE_POSES.items()):
-        T = chk.pose_from_printed(pose)
-        sol = ik.solve(robot, T)
-        e_pos, e_rot = chk.fk_residual(robot, sol.solutions, T)
-        for i in np.flatnonzero(sol.valid):
-            rows.append([point, _label(sol.config[i]),
-                         *(f"{x:.4f}" for x in np.rad2deg(sol.q[i])),
-                         "yes" if sol.wrist_singular[i] else ""])
-        rows.append([point, f"{int(sol.n_valid)} of 8 exist", f"FK {e_pos:.1e} m",
-                     f"{e_rot:.1e} rad", "", "", "", "", ""])
-    return md_table(["point", "A, E, W", "q1", "q2", "q3", "q4", "q5", "q6",
-                     "wrist singular"], rows)
+def _arcmate_point1(robot) -> str:
+    T = chk.pose_from_printed(data.ARCMATE_POSES[1])
+    sol = ik.solve(robot, T)
+    e_pos, e_rot = chk.fk_residual(robot, sol.solutions, T)
+    rows = [[_label(sol.config[i]), *(f"{x:.4f}" for x in np.rad2deg(sol.q[i])),
+             chk.limits_text(robot, sol.q[i])] for i in np.flatnonzero(sol.valid)]
+    return (f"Point 1 (the thesis shows its joint-1 solutions only as Figure 2.29): "
+            f"{int(sol.n_valid)} of 8 branches exist; FK of rpf's solutions reaches "
+            f"the pose within {e_pos:.1e} m, {e_rot:.1e} rad.\n\n"
+            + md_table(["A, E, W", "q1", "q2", "q3", "q4", "q5", "q6",
+                        "within limits"], rows))
 
 
 def _puma(robot) -> tuple[str, list[Erratum]]:
@@ -198,6 +198,8 @@ def build(ctx) -> Section:
     tables, summary = _irb_tables(irb)
     eq_text, eq_errata = _equation_errata()
     puma_text, puma_errata = _puma(load_robot("puma560_thesis"))
+    arc = load_robot("fanuc_arcmate120il")
+    arc_text, arc_errata = arcmate.markdown(arc)
     md = [
         "rpf solves the RPF inverse kinematics in closed form (`rpf.ik.solve`, all "
         "eight branches in the thesis column order (A, E, W)). Printed poses carry "
@@ -213,13 +215,17 @@ def build(ctx) -> Section:
         "theta5 = 0 are compared by theta4 + theta6 and matched as a set; the thesis "
         "lists the all-zero solution under both W = +1 and W = -1, while Eq. 8 gives "
         "it W = +1 and rpf puts its flip twin (theta4 + 180, theta6 + 180) under "
-        "W = -1.\n",
+        "W = -1. The limits column checks rpf's solution against the robot file's "
+        "joint limits (`rpf.ik.within_limits`; a copy shifted by 360 deg counts): "
+        "the printed tables list solutions the real arm cannot take.\n",
         tables,
         "### Table 2.9 point 1: the eight configurations (the thesis's Figure 2.27)\n",
         _irb_figure(ctx, irb),
-        "### Fanuc ARC Mate 120iL, Table 2.15 (thesis solutions withheld)\n",
-        "rpf's solutions, checked by FK against the (orthonormalised) printed poses:\n",
-        _arcmate(load_robot("fanuc_arcmate120il")),
+        "### Fanuc ARC Mate 120iL, Tables 2.15-2.20\n",
+        "The thesis's solutions of the Table 2.15 poses side by side with rpf's, and "
+        "each printed column checked by forward kinematics against its pose:\n",
+        arc_text,
+        _arcmate_point1(arc),
         "### PUMA 560 path, Table 6.2\n",
         puma_text,
         "### Peer suite\n",
@@ -229,4 +235,5 @@ def build(ctx) -> Section:
         "K, against the true joint angle (from FK):\n",
         eq_text,
     ]
-    return Section(TITLE, "\n".join(md), errata=tuple(eq_errata + puma_errata))
+    errata = eq_errata + arc_errata + puma_errata
+    return Section(TITLE, "\n".join(md), errata=tuple(errata))
