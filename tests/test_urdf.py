@@ -10,6 +10,7 @@ import pytest
 import yourdfpy
 
 import rpf
+from rpf.formats._inertia import is_consistent
 from rpf.model import EXAMPLE_ROBOTS, build_model, end_frame_id, load_example_robot
 from rpf.transforms import matrix_from_dh
 
@@ -67,16 +68,24 @@ def test_urdf_pinocchio_inertias_equal_file(name):
     robot = rpf.load_robot(name)
     model, _ = build_model(robot, mimic=False)
     for i, body in enumerate(robot.inertials):
-        # Pinocchio expresses body i in the joint frame, D-H frame i is Tx(a) Rx(alpha)
-        # away from it; fixed links fold into the moving body.
-        A = matrix_from_dh(robot.a[i], 0.0, robot.alpha[i], 0.0)
+        # Pinocchio expresses body i in the joint frame, D-H frame i is
+        # Tz(d) Tx(a) Rx(alpha) away from it; fixed links fold into the moving body.
+        A = matrix_from_dh(robot.a[i], robot.d[i], robot.alpha[i], 0.0)
+        inertia = body.inertia
+        if i == 0 and not is_consistent(inertia):
+            # link 1 turns about z_0 only: the URDF carries the consistent tensor
+            # with the same moment about that axis (rpf.formats._inertia)
+            axis = A[:3, :3].T @ [0.0, 0.0, 1.0]
+            inertia = float(axis @ inertia @ axis) * np.eye(3)
         expected = pin.SE3(A[:3, :3], A[:3, 3]).act(
-            pin.Inertia(body.mass, body.com, body.inertia)
+            pin.Inertia(body.mass, body.com, inertia)
         )
         got = model.inertias[i + 1]
         assert got.mass == pytest.approx(body.mass, abs=ATOL_INERTIA)
-        np.testing.assert_allclose(got.lever, expected.lever, atol=ATOL_INERTIA)
-        np.testing.assert_allclose(got.inertia, expected.inertia, atol=ATOL_INERTIA)
+        # the 6x6 spatial inertia (the lever of a massless body is undefined)
+        np.testing.assert_allclose(got.matrix(), expected.matrix(), atol=ATOL_INERTIA)
+        if body.mass > 0:
+            np.testing.assert_allclose(got.lever, expected.lever, atol=ATOL_INERTIA)
     total = sum(b.mass for b in robot.inertials)
     assert sum(
         model.inertias[i].mass for i in range(1, model.njoints)
@@ -95,10 +104,12 @@ def test_urdf_is_deterministic_and_complete(name):
     assert text.count('type="revolute"') == robot.n
     assert text.count("<limit ") == robot.n
     assert "<visual>" in text and "<collision>" in text
-    if robot.inertials is not None:
-        assert text.count("<inertia ") == robot.n
-        for attr in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
-            assert text.count(f' {attr}="') == robot.n
+    # every moving body has an inertial; base_link, link1..n, flange, tool0 have
+    # an explicit zero one (PyBullet would give a link without one 1 kg)
+    n_links = 2 * robot.n + 3
+    assert text.count("<inertia ") == n_links
+    for attr in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
+        assert text.count(f' {attr}="') == n_links
     if robot.coupling is not None:
         dependent = robot.n - robot.n_actuated
         assert text.count("<mimic ") == dependent
@@ -153,7 +164,8 @@ def test_load_urdf_incomplete_inertia_raises(capfd):
     """Pinocchio would silently zero an inertia with a missing attribute."""
     text = rpf.to_urdf(rpf.load_robot("puma560"))
     broken = text.replace(' ixy="', ' ixy_missing="', 1)
-    with pytest.raises(ValueError, match=r"link 'link1'.*'ixy' is missing.*all six"):
+    with pytest.raises(ValueError,
+                       match=r"link 'base_link'.*'ixy' is missing.*all six"):
         rpf.model.load_urdf(broken)
     bad_value = text.replace(' izz="', ' izz="x', 1)
     with pytest.raises(ValueError, match=r"'izz' is 'x"):

@@ -1,4 +1,4 @@
-  <joint name="${name}" type="revolute">
+  <joint name="${name}" type="revolute">${comment}
     <parent link="${parent}"/>
     <child link="${child}"/>
     <origin xyz="${xyz}" rpy="${rpy}"/>

@@ -1,10 +1,12 @@
 """URDF generator: fills ``urdf_templates/`` from a ``Robot`` (layer 1).
 
-One D-H row i becomes a revolute joint ``joint{i}`` (origin ``Tz(d_i) Rz(offset_i)``,
-axis ``0 0 sign_i``) into link ``link{i}_in``, plus a fixed joint
-``Tx(a_i) Rx(alpha_i)``
-into ``link{i}``, which is D-H frame i and carries link i's inertial. ``flange`` is D-H
-frame n and ``tool0`` is the end frame of ``robot.fk``. Output is deterministic.
+The layout (``rpf.formats._layout``) has one moving body ``body{i}`` per joint, whose
+joint origin carries the previous D-H row, so no massless link sits between two
+movable joints; the D-H frames ``link{i}``, ``flange`` and ``tool0`` are fixed
+children with an explicit zero inertial. A ``<mujoco><compiler/></mujoco>`` element
+(MuJoCo's URDF extension) keeps those frames and takes masses only from the
+inertials. Every text written is escaped. Output is deterministic. See
+``docs/urdf.md`` and ``docs/interop.md``.
 """
 
 from __future__ import annotations
@@ -17,22 +19,23 @@ import numpy as np
 
 from rpf import transforms as tf
 from rpf._data_paths import data_dir
+from rpf.formats import _inertia
+from rpf.formats._layout import Layout, layout
 from rpf.robot import Robot
 
-UNKNOWN_VELOCITY_RAD_S: float = 100.0
-"""URDF velocity limit written when the robot gives none (URDF needs a number)."""
-UNKNOWN_EFFORT_NM: float = 1.0e4
-"""URDF effort limit written when the robot gives none."""
-LINK_RADIUS_FRACTION: float = 0.025
-"""Visual link radius as a fraction of the arm's total D-H length."""
-MIN_LINK_RADIUS_M: float = 0.005
-MIN_SEGMENT_M: float = 1e-9
-"""Segments shorter than this get no cylinder."""
+UNKNOWN_LIMIT: float = 0.0
+"""Effort [N m] / velocity [rad/s] written when the robot file gives none.
+
+URDF requires both numbers. 0 is written because no client reads it as a real limit
+(a joint that may not move or push at all): MoveIt treats a zero velocity as
+unbounded, MuJoCo's importer leaves a zero effort unlimited, PyBullet does not
+enforce either by default; a large finite placeholder would be taken as a limit."""
 
 
 @functools.cache
 def _template(name: str) -> Template:
-    return Template((data_dir("urdf_templates") / name).read_text(encoding="utf-8"))
+    text = (data_dir("urdf_templates") / name).read_text(encoding="utf-8")
+    return Template(text if name.endswith(".urdf") else text.rstrip("\n"))
 
 
 def _num(x) -> str:
@@ -44,41 +47,47 @@ def _vec(v) -> str:
     return " ".join(_num(x) for x in v)
 
 
-def _cylinder(radius: float, start, end, material: str) -> str:
+def attr_text(text: str) -> str:
+    """``text`` escaped for an XML attribute value (``&``, ``<``, ``>``, quotes)."""
+    return escape(str(text), {'"': "&quot;", "'": "&apos;"})
+
+
+def comment_text(text: str) -> str:
+    """``text`` made safe inside an XML comment (no ``--``, no trailing ``-``).
+
+    Examples
+    --------
+    >>> comment_text("a--b---c-")
+    'a- -b- - -c- '
+    """
+    out = str(text)
+    while "--" in out:
+        out = out.replace("--", "- -")
+    return out + " " if out.endswith("-") else out
+
+
+def _cylinder(tag: str, radius: float, start, end, material: str = "") -> str:
     start, end = np.asarray(start, float), np.asarray(end, float)
     axis = end - start
     length = float(np.linalg.norm(axis))
-    if length < MIN_SEGMENT_M:
-        return ""
     u = axis / length
     # rotate the cylinder's z axis onto u: about y by the polar angle, then about z
-    rpy = (
-        0.0,
-        float(np.arccos(np.clip(u[2], -1.0, 1.0))),
-        float(np.arctan2(u[1], u[0])),
+    rpy = (0.0, float(np.arccos(np.clip(u[2], -1.0, 1.0))),
+           float(np.arctan2(u[1], u[0])))
+    return _template("cylinder.xml").substitute(
+        tag=tag,
+        xyz=_vec((start + end) / 2.0),
+        rpy=_vec(rpy),
+        radius=_num(radius),
+        length=_num(length),
+        material=f'\n      <material name="{material}"/>' if material else "",
     )
-    out = ""
-    for tag in ("visual", "collision"):
-        mat = f'\n      <material name="{material}"/>' if tag == "visual" else ""
-        out += _template("cylinder.xml").substitute(
-            tag=tag,
-            xyz=_vec((start + end) / 2.0),
-            rpy=_vec(rpy),
-            radius=_num(radius),
-            length=_num(length),
-            material=mat,
-        )
-    return out
 
 
-def _inertial(robot: Robot, i: int) -> str:
-    if robot.inertials is None:
-        return ""
-    b = robot.inertials[i]
-    inertia = b.inertia
+def _inertial_xml(mass, com, inertia) -> str:
     return _template("inertial.xml").substitute(
-        xyz=_vec(b.com),
-        mass=_num(b.mass),
+        xyz=_vec(com),
+        mass=_num(mass),
         ixx=_num(inertia[0, 0]),
         ixy=_num(inertia[0, 1]),
         ixz=_num(inertia[0, 2]),
@@ -88,8 +97,13 @@ def _inertial(robot: Robot, i: int) -> str:
     )
 
 
-def _mimic_tags(robot: Robot) -> dict[int, str]:
-    """``<mimic>`` tags per joint index for a coupled robot (q = C q_actuated)."""
+
+def _massless() -> str:
+    return _inertial_xml(0.0, np.zeros(3), np.zeros((3, 3)))
+
+
+def mimic_pairs(robot: Robot) -> dict[int, tuple[int, float]]:
+    """{joint index: (driving joint index, multiplier)} for a coupled robot."""
     if robot.coupling is None:
         return {}
     C = robot.coupling
@@ -99,18 +113,15 @@ def _mimic_tags(robot: Robot) -> dict[int, str]:
             f"{robot.name}: coupling rows must each drive a joint from exactly one "
             f"actuated coordinate to be written as URDF <mimic> tags, got\n{C}"
         )
-    tags, driver = {}, {}
+    pairs, driver = {}, {}
     for i, nz in enumerate(nonzero):
         j = int(nz[0])
         if j not in driver:
             driver[j] = i
             continue
         k = driver[j]
-        tags[i] = (
-            f'\n    <mimic joint="joint{k + 1}" multiplier="{_num(C[i, j] / C[k, j])}"'
-            f' offset="0.0"/>'
-        )
-    return tags
+        pairs[i] = (k, float(C[i, j] / C[k, j]))
+    return pairs
 
 
 def _fixed(name, parent, child, T) -> str:
@@ -123,8 +134,66 @@ def _fixed(name, parent, child, T) -> str:
     )
 
 
+def _link(name: str, inertial: str, geometry: str = "") -> str:
+    return _template("link.xml").substitute(name=name, inertial=inertial,
+                                            geometry=geometry)
+
+
+def compiler_attributes(robot: Robot) -> dict[str, str]:
+    """The MuJoCo ``<compiler>`` options the URDF carries, as attribute strings."""
+    out = {
+        "fusestatic": "false",
+        "inertiafromgeom": "false",
+        "discardvisual": "true",
+        "boundmass": _num(_inertia.MUJOCO_MASS_FLOOR),
+        "boundinertia": _num(_inertia.MUJOCO_INERTIA_FLOOR),
+    }
+    if exported_inconsistent(robot):
+        out["balanceinertia"] = "true"
+    return out
+
+
+def exported_inconsistent(robot: Robot) -> list[int]:
+    """0-based links whose exported tensor still breaks the triangle inequality."""
+    return [i for i in _inertia.inconsistent_links(robot) if i > 0]
+
+
+def _limit_value(x: float) -> str:
+    return _num(x if np.isfinite(x) else UNKNOWN_LIMIT)
+
+
+def _notes(robot: Robot, lay: Layout) -> tuple[str, str, str]:
+    unknown = [i + 1 for i in range(robot.n) if not (
+        np.isfinite(robot.velocity_limit[i]) and np.isfinite(robot.effort_limit[i]))]
+    if unknown:
+        limits = (f"effort/velocity of joints {unknown} are unknown (no datasheet "
+                  f"value): written as {UNKNOWN_LIMIT} (URDF needs a number), "
+                  "which is no limit, not as a placeholder limit.")
+    else:
+        limits = "effort and velocity of every joint from the robot file."
+    if robot.inertials is None:
+        inertials = ("the robot file has no inertial data: each body carries a "
+                     f"nominal {lay.bodies[0].mass} kg placeholder so that "
+                     "simulators load the file; do not use it for dynamics.")
+    else:
+        inertials = "from the robot file."
+        if lay.bodies[0].note == "fixed-axis equivalent":
+            inertials += (" Link 1 breaks the triangle inequality; it turns about "
+                          "joint 1 only, so the tensor written is the consistent "
+                          "one with the same moment about that axis.")
+        bad = exported_inconsistent(robot)
+        if bad:
+            inertials += (f" Links {[i + 1 for i in bad]} break the triangle "
+                          "inequality (no physical body has such a tensor): "
+                          "MuJoCo balances and PyBullet zeroes them.")
+    mj = ""
+    if exported_inconsistent(robot):
+        mj = "; balance the inconsistent tensors so that MuJoCo accepts them"
+    return limits, inertials, mj
+
+
 def to_urdf(robot: Robot) -> str:
-    """URDF text of ``robot``: links, limits, inertials, geometry, mimic.
+    """URDF text of ``robot``: bodies, frames, limits, inertials, geometry, mimic.
 
     Examples
     --------
@@ -134,66 +203,58 @@ def to_urdf(robot: Robot) -> str:
     6
     """
     n = robot.n
-    total = float(np.sum(np.abs(robot.a)) + np.sum(np.abs(robot.d)))
-    radius = max(MIN_LINK_RADIUS_M, LINK_RADIUS_FRACTION * total)
-    mimic = _mimic_tags(robot)
-    links = ["base_link"] + [f"link{i}" for i in range(1, n + 1)]
-    parts = [_fixed("base_joint", "world", "base_link", robot.base)]
-    for i in range(n):
-        # d_i segment along z_{i-1} and a marker of joint i's axis, in frame i-1
-        geom = _cylinder(radius, (0, 0, 0), (0, 0, robot.d[i]), "rpf_link")
-        geom += _cylinder(
-            1.3 * radius,
-            (0, 0, robot.d[i] - 1.5 * radius),
-            (0, 0, robot.d[i] + 1.5 * radius),
-            "rpf_joint",
-        )
-        inertial = _inertial(robot, i - 1) if i > 0 else ""
-        parts.append(
-            _template("link.xml").substitute(
-                name=links[i], inertial=inertial, geometry=geom
-            )
-        )
-        velocity = robot.velocity_limit[i]
-        effort = robot.effort_limit[i]
-        parts.append(
-            _template("revolute_joint.xml").substitute(
-                name=f"joint{i + 1}",
-                parent=links[i],
-                child=f"link{i + 1}_in",
-                xyz=_vec((0.0, 0.0, robot.d[i])),
-                rpy=_vec((0.0, 0.0, robot.theta_offset[i])),
-                axis=_vec((0.0, 0.0, robot.joint_sign[i])),
-                lower=_num(robot.lower[i]),
-                upper=_num(robot.upper[i]),
-                effort=_num(effort if np.isfinite(effort) else UNKNOWN_EFFORT_NM),
-                velocity=_num(
-                    velocity if np.isfinite(velocity) else UNKNOWN_VELOCITY_RAD_S
-                ),
-                mimic=mimic.get(i, ""),
-            )
-        )
-        # a_i segment along x_i, in the frame after the joint rotation
-        geom = _cylinder(radius, (0, 0, 0), (robot.a[i], 0, 0), "rpf_link")
-        parts.append(
-            _template("link.xml").substitute(
-                name=f"link{i + 1}_in", inertial="", geometry=geom
-            )
-        )
-        A = tf.matrix_from_dh(robot.a[i], 0.0, robot.alpha[i], 0.0)
-        parts.append(_fixed(f"link{i + 1}_dh", f"link{i + 1}_in", f"link{i + 1}", A))
-    parts.append(
-        _template("link.xml").substitute(
-            name=links[n], inertial=_inertial(robot, n - 1), geometry=""
-        )
-    )
-    parts.append(_fixed("flange_joint", links[n], "flange", np.eye(4)))
-    parts.append('  <link name="flange"/>')
+    lay = layout(robot)
+    mimic = mimic_pairs(robot)
+    parts = [_fixed("base_joint", "world", "base_link", robot.base),
+             _link("base_link", _massless())]
+    for b in lay.bodies:
+        i = b.index - 1
+        geom = "".join(_cylinder("visual", rad, p0, p1, mat)
+                       for p0, p1, rad, mat in b.visual)
+        geom += "".join(_cylinder("collision", lay.radius, p0, p1)
+                        for p0, p1 in b.collision)
+        if b.note == "nominal":
+            geom = "\n    <!-- nominal inertial: no data for this robot -->" + geom
+        parts.append(_link(b.name, _inertial_xml(b.mass, b.com, b.inertia), geom))
+        tag = ""
+        if i in mimic:
+            k, mult = mimic[i]
+            tag = (f'\n    <mimic joint="joint{k + 1}" multiplier="{_num(mult)}"'
+                   ' offset="0.0"/>')
+        comment = ""
+        if not (np.isfinite(robot.velocity_limit[i])
+                and np.isfinite(robot.effort_limit[i])):
+            comment = "\n    <!-- effort/velocity unknown: 0 means no limit given -->"
+        parts.append(_template("revolute_joint.xml").substitute(
+            name=f"joint{i + 1}",
+            comment=comment,
+            parent=b.parent,
+            child=b.name,
+            xyz=_vec(b.origin[:3, 3]),
+            rpy=_vec(tf.rpy_from_matrix(b.origin[:3, :3])),
+            axis=_vec((0.0, 0.0, b.axis_sign)),
+            lower=_num(robot.lower[i]),
+            upper=_num(robot.upper[i]),
+            effort=_limit_value(robot.effort_limit[i]),
+            velocity=_limit_value(robot.velocity_limit[i]),
+            mimic=tag,
+        ))
+        parts.append(_fixed(f"link{i + 1}_frame", b.name, f"link{i + 1}", b.frame))
+        parts.append(_link(f"link{i + 1}", _massless()))
+    parts.append(_fixed("flange_joint", f"link{n}", "flange", np.eye(4)))
+    parts.append(_link("flange", _massless()))
     parts.append(_fixed("tool0_joint", "flange", "tool0", robot.tool))
-    parts.append('  <link name="tool0"/>')
+    parts.append(_link("tool0", _massless()))
+    limits, inertials, mj = _notes(robot, lay)
+    compiler = " ".join(f'{k}="{v}"' for k, v in compiler_attributes(robot).items())
     return _template("robot.urdf").substitute(
-        name=escape(robot.name, {'"': "&quot;"}),
-        source=escape(robot.source).replace("--", "- -"),
+        name=attr_text(robot.name),
+        comment_name=comment_text(robot.name),
+        source=comment_text(robot.source),
         n=n,
+        limits_note=comment_text(limits),
+        inertials_note=comment_text(inertials),
+        mujoco_note=mj,
+        compiler=compiler,
         body="\n".join(parts),
     )

@@ -1,0 +1,112 @@
+"""Physical consistency of link inertials (layer 1).
+
+A rigid body's principal moments about its centre of mass satisfy the triangle
+inequality ``I1 + I2 >= I3`` (each moment is an integral of a sum of two squared
+coordinates). A tensor that breaks it describes no physical body: MuJoCo refuses it
+unless told to "balance" it (which changes the mass matrix) and PyBullet silently
+zeroes it. rpf keeps the robot file's numbers, warns once on load, lists them in
+``rpf show`` and the report, and in exported files replaces the tensor of link 1 (which
+turns about one fixed axis) by a dynamically equivalent consistent one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+TRIANGLE_TOL: float = 1e-12
+"""Slack [kg m^2] in ``I1 + I2 >= I3 - TRIANGLE_TOL``: the robot files give moments
+to at most 1e-9 kg m^2, so a deficit below 1e-12 is rounding of the rotation into the
+principal axes, not a physical inconsistency."""
+
+MUJOCO_INERTIA_FLOOR: float = 1e-12
+"""Smallest principal moment [kg m^2] MuJoCo is given (its ``boundinertia``).
+
+MuJoCo rejects a moving body whose principal moment is below ``mjMINVAL`` = 1e-15;
+thin rods (a zero moment about their own axis) and point masses have exact zeros.
+1e-12 clears ``mjMINVAL`` with margin after MuJoCo's own eigen-decomposition and
+changes the joint-space inertia of the library robots by less than 1e-10 relative
+(their smallest mass-matrix diagonal is about 1e-2 kg m^2), far below the 1e-9
+agreement the interoperability tests require."""
+
+MUJOCO_MASS_FLOOR: float = 1e-12
+"""Smallest body mass [kg] MuJoCo is given (its ``boundmass``), for the PUMA 560's
+link 1, which the toolbox model gives zero mass (a pure moment about its axis)."""
+
+
+def principal_moments(inertia) -> np.ndarray:
+    """Principal moments [kg m^2] of a 3x3 tensor, ascending."""
+    return np.linalg.eigvalsh(np.asarray(inertia, dtype=float))
+
+
+def triangle_deficit(inertia) -> float:
+    """``I3 - I1 - I2`` [kg m^2]: > 0 when the triangle inequality is broken."""
+    m = principal_moments(inertia)
+    return float(m[2] - m[0] - m[1])
+
+
+def is_consistent(inertia, tol: float = TRIANGLE_TOL) -> bool:
+    """True when the tensor satisfies the triangle inequality (within ``tol``).
+
+    Examples
+    --------
+    >>> is_consistent(np.diag([0.0, 0.35, 0.0]))
+    False
+    >>> is_consistent(np.diag([0.0, 0.1, 0.1]))  # a thin rod along x
+    True
+    """
+    return triangle_deficit(inertia) <= tol
+
+
+def inconsistent_links(robot) -> list[int]:
+    """0-based indices of the links whose inertia breaks the triangle inequality."""
+    if robot.inertials is None:
+        return []
+    return [i for i, b in enumerate(robot.inertials) if not is_consistent(b.inertia)]
+
+
+def describe(robot) -> list[str]:
+    """One readable line per inconsistent link (empty when all are consistent).
+
+    Examples
+    --------
+    >>> from rpf import load_robot
+    >>> describe(load_robot("puma560"))[0]  # doctest: +ELLIPSIS
+    'link 1: principal moments 0, 0, 0.35 kg m^2 break I1 + I2 >= I3 by 0.35 ...'
+    """
+    out = []
+    for i in inconsistent_links(robot):
+        b = robot.inertials[i]
+        m = principal_moments(b.inertia)
+        fix = (
+            "exports write the equivalent tensor about its fixed axis"
+            if i == 0
+            else "no physical body has it; MuJoCo balances it, PyBullet zeroes it"
+        )
+        out.append(
+            f"link {i + 1}: principal moments "
+            f"{', '.join(f'{x:.4g}' for x in np.clip(m, 0.0, None))} kg m^2 break "
+            f"I1 + I2 >= I3 by {triangle_deficit(b.inertia):.4g} kg m^2 ({fix})"
+        )
+    return out
+
+
+def fixed_axis_equivalent(inertia, axis) -> np.ndarray:
+    """A consistent tensor with the same moment about ``axis`` as ``inertia``.
+
+    For a body that only turns about one fixed axis (link 1 of an arm on a fixed base)
+    the joint-space dynamics depend on its tensor only through ``k = a^T I a`` (the
+    kinetic energy is ``k qd^2 / 2`` plus the unchanged translational part, and
+    ``a . (omega x I omega) = 0`` for omega along a). ``k`` times the identity has
+    that moment and satisfies the triangle inequality.
+
+    Examples
+    --------
+    >>> fixed_axis_equivalent(np.diag([0.0, 0.35, 0.0]), [0.0, 1.0, 0.0])
+    array([[0.35, 0.  , 0.  ],
+           [0.  , 0.35, 0.  ],
+           [0.  , 0.  , 0.35]])
+    """
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    k = float(a @ np.asarray(inertia, dtype=float) @ a)
+    return k * np.eye(3)
