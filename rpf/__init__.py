@@ -43,6 +43,7 @@ _LAZY_MODULES = {
     "formats",
     "robot",
     "errors",
+    "studio",
 }
 _LAZY_FUNCS = {"build_model": "model", "load_example_robot": "model"}
 # file formats live in rpf.formats; these short names stay as they were

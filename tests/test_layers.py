@@ -35,6 +35,7 @@ LAYERS = {
     "plot": 5,
     "report": 5,
     "cli": 5,
+    "studio": 5,
 }
 THIRD_PARTY_MIN_LAYER = {"pinocchio": 2, "control": 3, "matplotlib": 5}
 

@@ -1,0 +1,50 @@
+"""Sub-command ``rpf studio``: the interactive web app (serves until interrupted)."""
+
+from __future__ import annotations
+
+import argparse
+
+from rpf.errors import UnknownRobotError
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"must be in 0..65535, got {value}")
+    return value
+
+
+def register(subparsers) -> None:
+    """Add ``rpf studio``."""
+    from rpf.studio.state import DEFAULT_ROBOT
+
+    p = subparsers.add_parser(
+        "studio", help="interactive robot studio in the web browser (local server)",
+        description="Serve the rpf studio (robot, D-H definition, joint sliders, the "
+        "eight IK branches, workspace, path) on a local web page and print its URL; "
+        "runs until interrupted (Ctrl-C).")
+    p.add_argument("robot", metavar="ROBOT", nargs="?", default=None,
+                   help=f"library robot, robot file (.toml), .urdf or .xacro "
+                   f"(default {DEFAULT_ROBOT})")
+    p.add_argument("--host", default="127.0.0.1",
+                   help="address to listen on (default 127.0.0.1, this machine only)")
+    p.add_argument("--port", type=_port, default=8080,
+                   help="TCP port (default 8080; 0 picks a free one)")
+    p.add_argument("-q", "--quiet", action="store_true", help="do not print the URL")
+    p.set_defaults(func=_cmd_studio, serves=True)
+
+
+def _cmd_studio(args) -> int:
+    from rpf.studio.state import StudioState
+
+    try:
+        StudioState(args.robot)  # a bad ROBOT fails here, before serving
+    except (FileNotFoundError, IsADirectoryError) as exc:
+        raise UnknownRobotError(f"cannot open {args.robot!r}: {exc}") from None
+    from rpf.studio.app import serve
+
+    serve(args.robot, args.host, args.port, quiet=args.quiet)
+    return 0

@@ -1,0 +1,449 @@
+"""The viser web app of ``rpf studio`` (layer 5): binds GUI controls to `StudioState`.
+
+Six tabs (Robot, Define, Move, Inverse kinematics, Workspace, Path) follow the
+modules of the thesis's UROCA software (Figure 2.25, Figure 6.45, Section 6.4). Every
+callback calls one `StudioState` method under a lock and redraws from the state; the
+status line at the top shows the state's message, so a wrong entry is reported in
+the page and the server keeps serving. GUI and scene are shared by every browser tab
+(viser replays them to a client that connects or reconnects).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import threading
+import time
+
+import numpy as np
+
+import rpf
+from rpf.studio.scene import Scene
+from rpf.studio.state import ALPHA_CHOICES_DEG, StudioState
+
+
+def _fmt_vec(v, digits: int = 1) -> str:
+    return ", ".join(f"{x:.{digits}f}" for x in v)
+
+
+class Studio:
+    """A running studio server.
+
+    Parameters
+    ----------
+    state : StudioState
+        The session state (its robot is shown first).
+    host, port : str, int
+        Where to listen; port 0 picks a free port.
+    """
+
+    def __init__(self, state: StudioState, host: str = "127.0.0.1", port: int = 8080):
+        import viser
+
+        self.state = state
+        self.lock = threading.RLock()
+        self._playing = threading.Event()
+        self._quiet = False  # True while the app itself sets widget values
+        with contextlib.redirect_stdout(io.StringIO()):  # viser prints its own box
+            self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        self.server.gui.configure_theme(control_width="large")
+        self.scene = Scene(self.server)
+        gui = self.server.gui
+        self.status = gui.add_markdown("**rpf studio**")
+        tabs = gui.add_tab_group()
+        self.tab = {name: tabs.add_tab(name) for name in (
+            "Robot", "Define", "Move", "Inverse kinematics", "Workspace", "Path")}
+        self._robot_widgets: list = []
+        self._build_static()
+        self._build_robot()
+
+    @property
+    def url(self) -> str:
+        """The page's address."""
+        return f"http://{self.server.get_host()}:{self.server.get_port()}/"
+
+    def stop(self) -> None:
+        """Stop serving."""
+        self._playing.clear()
+        self.server.stop()
+
+    # --- helpers ----------------------------------------------------------------------
+    def _act(self, func, *args):
+        """Run a state action under the lock and refresh the status line."""
+        with self.lock:
+            ok = func(*args)
+            self._show_status()
+            return ok
+
+    def _show_status(self) -> None:
+        msg = self.state.message or "ready"
+        style = "**" if msg.startswith(("error", "cannot", "IK:", "path:")) else ""
+        self.status.content = f"**{self.state.robot.name}** | {style}{msg}{style}"
+
+    # --- static widgets (independent of the robot) ------------------------------------
+    def _build_static(self) -> None:
+        gui = self.server.gui
+        with self.tab["Robot"]:
+            names = rpf.list_robots()
+            self.pick = gui.add_dropdown("Library robot", tuple(names),
+                                         initial_value=names[0])
+            self.pick.on_update(lambda _e: self._open(self.pick.value))
+            self.file = gui.add_text("File (.toml/.urdf/.xacro)", "")
+            gui.add_button("Open file").on_click(lambda _e: self._open(self.file.value))
+            self.info = gui.add_markdown("")
+        with self.tab["Define"]:
+            self.define_msg = gui.add_markdown("")
+            self.save_path = gui.add_text("Save robot file to", "")
+            gui.add_button("Save").on_click(lambda _e: self._save())
+        with self.tab["Move"]:
+            self.pose_md = gui.add_markdown("")
+            self.sing_md = gui.add_markdown("")
+        with self.tab["Inverse kinematics"]:
+            gui.add_markdown("Drag the target frame in the view, or:")
+            gui.add_button("Target at current pose").on_click(
+                lambda _e: self._target_from_arm())
+            self.tgt_xyz = gui.add_vector3("Target xyz [mm]", (0.0, 0.0, 0.0), step=1.0)
+            self.tgt_rpy = gui.add_vector3("Target rpy [deg]", (0.0, 0.0, 0.0),
+                                           step=1.0)
+            gui.add_button("Solve target").on_click(
+                lambda _e: self._target_from_fields())
+            self.ik_md = gui.add_markdown("")
+            self.branch_buttons = [gui.add_button(f"branch {i + 1}", disabled=True)
+                                   for i in range(8)]
+            for i, b in enumerate(self.branch_buttons):
+                b.on_click(lambda _e, i=i: self._apply_branch(i))
+        self.scene.target.on_update(lambda _e: self._target_from_gizmo())
+        with self.tab["Workspace"]:
+            self.ws_mesh = gui.add_checkbox("Envelope mesh (1-2-3)", False)
+            self.ws_sec = gui.add_checkbox("2-3 section at joint 1", False)
+            self.ws_mesh.on_update(lambda _e: self._workspace())
+            self.ws_sec.on_update(lambda _e: self._workspace())
+            self.ws_md = gui.add_markdown("")
+        with self.tab["Path"]:
+            gui.add_button("Record current pose").on_click(
+                lambda _e: self._path(self.state.record_point))
+            self.path_md = gui.add_markdown("no points")
+            self.pt_index = gui.add_number("Point #", 1, min=1, step=1)
+            self.pt_xyz = gui.add_vector3("Point xyz [mm]", (0.0, 0.0, 0.0), step=1.0)
+            self.pt_rpy = gui.add_vector3("Point rpy [deg]", (0.0, 0.0, 0.0), step=1.0)
+            gui.add_button("Apply to point").on_click(lambda _e: self._path(
+                self.state.edit_point, int(self.pt_index.value) - 1,
+                self.pt_xyz.value, self.pt_rpy.value))
+            gui.add_button("Delete point").on_click(lambda _e: self._path(
+                self.state.remove_point, int(self.pt_index.value) - 1))
+            gui.add_button("Solve path (IK)").on_click(
+                lambda _e: self._path(self.state.solve_path))
+            gui.add_button("Play").on_click(lambda _e: self._play())
+            self.sim_button = gui.add_button("Simulate closed loop")
+            self.sim_button.on_click(lambda _e: self._simulate())
+            self.sim_md = gui.add_markdown("")
+            self.plots: list = []
+
+    # --- robot-dependent widgets ------------------------------------------------------
+    def _build_robot(self) -> None:
+        """(Re)build sliders, D-H fields and the scene for the state's robot."""
+        gui, st = self.server.gui, self.state
+        for w in self._robot_widgets:
+            w.remove()
+        self._robot_widgets = []
+        self._export_buttons = []
+        self.sliders, self.dh_fields = [], []
+        with self.tab["Move"]:
+            for j in range(st.robot.n_actuated):
+                s = gui.add_slider(
+                    f"q{j + 1} [deg]", float(np.rad2deg(st.lower[j])),
+                    float(np.rad2deg(st.upper[j])), 0.1,
+                    float(np.round(np.rad2deg(st.q[j]), 1)), order=j - 100)
+                s.on_update(lambda _e: self._from_sliders())
+                self.sliders.append(s)
+        self._robot_widgets += self.sliders
+        with self.tab["Define"]:
+            for i, row in enumerate(st.dh_rows()):
+                folder = gui.add_folder(f"Joint {i + 1}", order=i - 100)
+                with folder:
+                    fields = {
+                        "a_mm": gui.add_text("a [mm]", f"{row['a_mm']:g}"),
+                        "d_mm": gui.add_text("d [mm]", f"{row['d_mm']:g}"),
+                        "alpha_deg": gui.add_dropdown(
+                            "alpha [deg]", tuple(f"{a:g}" for a in ALPHA_CHOICES_DEG)
+                            + (() if row["alpha_deg"] in ALPHA_CHOICES_DEG
+                               else (f"{row['alpha_deg']:g}",)),
+                            initial_value=f"{row['alpha_deg']:g}"),
+                        "offset_deg": gui.add_text("theta offset [deg]",
+                                                   f"{row['offset_deg']:g}"),
+                        "sign": gui.add_dropdown("joint sign", ("1", "-1"),
+                                                 initial_value=str(row["sign"])),
+                    }
+                for key, h in fields.items():
+                    h.on_update(lambda _e, i=i, key=key, h=h: self._edit(i, key, h))
+                self.dh_fields.append(fields)
+                self._robot_widgets.append(folder)
+            for label in st.exports():
+                b = gui.add_button(f"Export {label}")
+                b.on_click(lambda e, label=label: self._export(e.client, label))
+                self._robot_widgets.append(b)
+        self.sim_button.visible = st.can_simulate
+        for p in self.plots:
+            p.remove()
+        self.plots = []
+        self._quiet = True
+        self.ws_mesh.value = self.ws_sec.value = False
+        self._quiet = False
+        self.scene.set_robot(st.robot)
+        self.scene.show_target(st.flange_pose(), visible=st.robot.is_rpf)
+        self.scene.show_branches(st.robot, [], self._apply_branch)
+        self._refresh()
+
+    def _refresh(self) -> None:
+        """Redraw every readout from the state."""
+        st = self.state
+        r, s = st.robot, st.rpf_summary()
+        flags = (", ".join(k for k, v in st.data_flags().items() if v)
+                 or "kinematics only")
+        rows = "\n".join(
+            f"| {i + 1} | {x['a_mm']:.1f} | {x['d_mm']:.1f} | {x['alpha_deg']:g} | "
+            f"{x['offset_deg']:g} | {x['sign']:+d} | {x['lower_deg']:.0f} .. "
+            f"{x['upper_deg']:.0f} |" for i, x in enumerate(st.dh_rows()))
+        reason = f"\n\n{s['reason']}" if s["reason"] else ""
+        self.info.content = (
+            f"**{r.name}** ({r.brand or 'no brand'})\n\nK = {s['K']}, kind: "
+            f"{s['kind']}, {s['verdict']}{reason}\n\ndata: {flags}\n\n"
+            "| joint | a [mm] | d [mm] | alpha [deg] | offset [deg] | sign | "
+            f"limits [deg] |\n|---|---|---|---|---|---|---|\n{rows}\n\n"
+            f"source: {r.source or '-'}")
+        self.define_msg.content = (f"K = {s['K']}, kind: {s['kind']}, {s['verdict']}"
+                                   f"{reason}")
+        self.scene.show_arm(st.q)
+        xyz, rpy = st.pose_readout()
+        self.pose_md.content = (f"**End frame**\n\nxyz [mm]: {_fmt_vec(xyz)}\n\n"
+                                f"rpy [deg]: {_fmt_vec(rpy)}")
+        sg = st.singularity()
+        parts = [f"{label}: {scale * sg[k]:.4g}" for k, label, scale in (
+            ("c_b_m", "C_b [mm]", 1000), ("c_i_m", "C_i [mm]", 1000),
+            ("sin_theta5", "sin theta5", 1), ("manipulability", "manipulability", 1),
+            ("sigma_min", "smallest singular value", 1)) if k in sg]
+        warn = f"\n\n**warning: {sg['warning']}**" if sg["warning"] else ""
+        self.sing_md.content = ("**Singularity measures** (flange Jacobian, m and "
+                                "rad)\n\n" + "\n\n".join(parts) + warn)
+        self._show_branches()
+        self._show_path()
+        self._show_status()
+
+    # --- callbacks --------------------------------------------------------------------
+    def _open(self, source) -> None:
+        with self.lock:
+            if self.state.open(source):
+                self._build_robot()
+            self._show_status()
+
+    def _edit(self, row, key, handle) -> None:
+        if self._quiet:
+            return
+        with self.lock:
+            if self.state.edit_dh(row, key, handle.value):
+                self.scene.set_robot(self.state.robot)
+                self._refresh()
+            self.define_msg.content = f"**{self.state.message}**\n\n" + \
+                self.define_msg.content.split("\n\n", 1)[-1]
+            self._show_status()
+
+    def _from_sliders(self) -> None:
+        if self._quiet:
+            return
+        with self.lock:
+            self.state.set_q(np.deg2rad([s.value for s in self.sliders]))
+            self._refresh()
+
+    def _set_sliders(self) -> None:
+        """Show the state's joints on the sliders without feeding them back."""
+        self._quiet = True
+        try:
+            for s, v in zip(self.sliders, np.rad2deg(self.state.q), strict=True):
+                s.value = float(np.clip(np.round(v, 1), s.min, s.max))
+        finally:
+            self._quiet = False
+
+    def _target(self, T) -> None:
+        with self.lock:
+            self.state.set_target(T)
+            if self.state.target is not None:
+                xyz = 1000 * self.state.target[:3, 3]
+                rpy = np.rad2deg(
+                    rpf.transforms.rpy_from_matrix(self.state.target[:3, :3]))
+                self.tgt_xyz.value = tuple(float(x) for x in np.round(xyz, 3))
+                self.tgt_rpy.value = tuple(float(x) for x in np.round(rpy, 3))
+            self._show_branches()
+            self._show_status()
+
+    def _target_from_arm(self) -> None:
+        T = self.state.flange_pose()
+        self.scene.show_target(T)
+        self._target(T)
+
+    def _target_from_fields(self) -> None:
+        T = rpf.transforms.pose_from_xyz_rpy(np.asarray(self.tgt_xyz.value) / 1000,
+                                             np.deg2rad(self.tgt_rpy.value))
+        self.scene.show_target(T)
+        self._target(T)
+
+    def _target_from_gizmo(self) -> None:
+        self._target(self.scene.target_pose())
+
+    def _show_branches(self) -> None:
+        st = self.state
+        bs = st.branches
+        self.scene.show_branches(st.robot, bs, self._apply_branch)
+        if not bs:
+            self.ik_md.content = "no target yet"
+            for b in self.branch_buttons:
+                b.label, b.disabled = "-", True
+            return
+        lines = ["| branch | status | q [deg] |", "|---|---|---|"]
+        for b, btn in zip(bs, self.branch_buttons, strict=True):
+            q = "-" if b.status == "unreachable" else _fmt_vec(np.rad2deg(b.q))
+            lines.append(f"| {b.label} | {b.status} | {q} |")
+            btn.label = b.label
+            btn.disabled = b.status != "valid"
+        self.ik_md.content = "\n".join(lines)
+
+    def _apply_branch(self, i: int) -> None:
+        with self.lock:
+            if self.state.apply_branch(i):
+                self._set_sliders()
+                self._refresh()
+            self._show_status()
+
+    def _workspace(self) -> None:
+        if self._quiet:
+            return
+        with self.lock:
+            st = self.state
+            try:
+                if self.ws_mesh.value or self.ws_sec.value:
+                    sw = st.workspace()
+                    self.ws_md.content = (f"1-2-3 envelope of the wrist centre: volume "
+                                          f"{sw.volume:.3f} m^3, 2-3 area "
+                                          f"{sw.envelope.area:.3f} m^2")
+                    self.scene.show_envelope(sw, self.ws_mesh.value)
+                    self.scene.show_section(st.section_23(), self.ws_sec.value)
+                else:
+                    self.scene.hide_workspace()
+            except ValueError as exc:
+                st.message = f"workspace: {exc}"
+            self._show_status()
+
+    def _path(self, func, *args) -> None:
+        self._act(func, *args)
+        with self.lock:
+            self._show_path()
+
+    def _show_path(self) -> None:
+        st = self.state
+        rows = st.path_rows()
+        if not rows:
+            self.path_md.content = "no points"
+            return
+        sol = st.path_solution
+        lines = ["| # | xyz [mm] | rpy [deg] | IK |", "|---|---|---|---|"]
+        for k, (xyz, rpy) in enumerate(rows):
+            ik = "-"
+            if sol is not None:
+                ik = ("unreachable" if not sol.valid[k] else
+                      f"A={sol.config[k][0]:+d} E={sol.config[k][1]:+d} "
+                      f"W={sol.config[k][2]:+d}" + (" jump" if sol.jump[k] else ""))
+            lines.append(f"| {k + 1} | {_fmt_vec(xyz)} | {_fmt_vec(rpy)} | {ik} |")
+        self.path_md.content = "\n".join(lines)
+
+    def _play(self) -> None:
+        from rpf.studio.path import PLAY_RATE_HZ
+
+        with self.lock:
+            try:
+                frames = self.state.play_frames()
+            except ValueError as exc:
+                self.state.message = f"path: {exc}"
+                self._show_status()
+                return
+
+        def run():
+            self._playing.set()
+            for q in frames:
+                if not self._playing.is_set():
+                    return
+                with self.lock:
+                    self.state.set_q(q)
+                    self.scene.show_arm(self.state.q)
+                time.sleep(1.0 / PLAY_RATE_HZ)
+            with self.lock:
+                self._set_sliders()
+                self._refresh()
+
+        threading.Thread(target=run, daemon=True).start()
+
+    def _simulate(self) -> None:
+        from viser import uplot
+
+        with self.lock:
+            self.sim_md.content = "simulating ..."
+            ok = self.state.simulate_path()
+            self._show_status()
+            for p in self.plots:
+                p.remove()
+            self.plots = []
+            if not ok:
+                self.sim_md.content = ""
+                return
+            r = self.state.sim_result
+            self.sim_md.content = self.state.message
+            t = r.t.astype(np.float64)
+            n = r.error.shape[1]
+            palette = ("#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0")
+            series = (uplot.Series(label="t [s]"), *[
+                uplot.Series(label=f"joint {j + 1}", stroke=palette[j % 6], width=1)
+                for j in range(n)])
+            with self.tab["Path"]:
+                for title, data in (("tracking error [deg]", np.rad2deg(r.error)),
+                                    ("motor voltage [V]", r.voltage)):
+                    self.plots.append(self.server.gui.add_uplot(
+                        (t, *[data[:, j] for j in range(n)]), series, title=title,
+                        aspect=1.6))
+
+    def _export(self, client, label) -> None:
+        with self.lock:
+            out = self.state.export(label)
+            if out is not None and client is not None:
+                client.send_file_download(out[0], out[1].encode())
+                self.state.message = f"exported {out[0]}"
+            self._show_status()
+
+    def _save(self) -> None:
+        with self.lock:
+            path = self.save_path.value.strip()
+            try:
+                if not path:
+                    raise ValueError("enter a file path (.toml) first")
+                saved = rpf.save(self.state.robot, path)
+                self.state.message = f"saved {saved}"
+            except (ValueError, OSError) as exc:
+                self.state.message = f"error: cannot save: {exc}"
+            self._show_status()
+
+
+def serve(source=None, host: str = "127.0.0.1", port: int = 8080, *,
+          quiet: bool = False) -> None:
+    """Open ``source`` (robot name / file; default `DEFAULT_ROBOT`) and serve forever.
+
+    Prints the URL, then blocks until interrupted (Ctrl-C).
+    """
+    t0 = time.perf_counter()
+    studio = Studio(StudioState(source), host, port)
+    if not quiet:
+        print(f"rpf studio: {studio.state.robot.name} at {studio.url} "
+              f"(ready in {time.perf_counter() - t0:.2f} s; Ctrl-C stops)", flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        studio.stop()

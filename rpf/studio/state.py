@@ -1,0 +1,401 @@
+"""The state of one ``rpf studio`` session, without any GUI (layer 5).
+
+`StudioState` holds the current robot, its joint values, the IK target and the
+recorded path, and turns every user action into library calls: `rpf.load_robot` /
+`rpf.from_urdf` to open a robot, `Robot.replace` for a D-H edit, `Robot.fk` and
+`rpf.singularity.analyze` for the Move panel, `rpf.ik.solve` and
+`rpf.ik.within_limits` for the eight branches, `rpf.workspace.envelope_123` for the
+envelope. The path and simulation part lives in `rpf.studio.path`. A wrong entry never
+raises out of an action method: the method returns False and `message` says why, so
+the viser layer only shows text and never holds a second implementation of a number.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+import rpf
+from rpf import transforms as tf
+from rpf.errors import NotRPFError
+from rpf.robot import Robot
+from rpf.studio.path import PathMixin
+
+DEFAULT_ROBOT: str = "puma560"
+"""Library robot opened by ``rpf studio`` without ROBOT (the thesis's main example)."""
+
+START_CONFIGURATION: str = "qn"
+"""Named configuration the arm starts in when the robot file has it (the PUMA 560's
+nominal, non-singular pose); else ``robot.q_home``."""
+
+ALPHA_CHOICES_DEG: tuple[float, ...] = (0.0, 90.0, -90.0, 180.0)
+"""Twist angles the Define panel offers (the RPF class uses only these, Eq. 3)."""
+
+NEAR_SINGULAR_ANGLE_DEG: float = 5.0
+"""Warn when theta3 is this close to a boundary zero or theta5 to 0 / 180 deg: about
+the step of a jog, so the warning comes before the Jacobian loses rank."""
+
+NEAR_SINGULAR_DISTANCE_M: float = 0.02
+"""Warn when the wrist centre is this close to the joint-1 axis (|C_i|, metres): a
+few centimetres of an industrial arm's reach."""
+
+DH_FIELDS: tuple[str, ...] = ("a_mm", "d_mm", "alpha_deg", "offset_deg", "sign")
+"""Editable columns of a D-H row (units in the names)."""
+
+BRANCH_STATUSES: tuple[str, ...] = ("valid", "out of limits", "unreachable")
+
+
+def branch_label(config) -> str:
+    """The label of an IK branch, e.g. ``A=+1 E=-1 W=+1``."""
+    a, e, w = (int(x) for x in config)
+    return f"A={a:+d} E={e:+d} W={w:+d}"
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One of the eight IK branches of the target, as the IK panel shows it.
+
+    ``q`` [rad] is the row of `rpf.ik.solve` (NaN when unreachable); ``q_limits`` the
+    copy of it (2 pi shifts) inside the joint limits, or None; ``status`` one of
+    `BRANCH_STATUSES`.
+    """
+
+    index: int
+    config: tuple[int, int, int]
+    label: str
+    status: str
+    q: np.ndarray
+    q_limits: np.ndarray | None
+
+
+def _number(text, what: str) -> float:
+    try:
+        value = float(str(text).strip())
+    except ValueError:
+        raise ValueError(f"{what}: {str(text)!r} is not a number") from None
+    if not np.isfinite(value):
+        raise ValueError(f"{what}: must be finite, got {text!r}")
+    return value
+
+
+class StudioState(PathMixin):
+    """Everything ``rpf studio`` shows, computed by the library.
+
+    Parameters
+    ----------
+    robot : Robot or str, optional
+        A `Robot`, a library name, or a path to a robot file / URDF / xacro
+        (default `DEFAULT_ROBOT`). A bad name raises here (before serving); later
+        `open` calls report errors in `message` instead.
+
+    Examples
+    --------
+    >>> s = StudioState("puma560")
+    >>> s.set_target(s.flange_pose())
+    True
+    >>> [b.label for b in s.branches][:2]
+    ['A=+1 E=+1 W=+1', 'A=+1 E=-1 W=+1']
+    """
+
+    def __init__(self, robot: Robot | str | None = None):
+        self.message = ""
+        self.target: np.ndarray | None = None
+        self.ik = None
+        self._set_robot(open_robot(DEFAULT_ROBOT if robot is None else robot))
+
+    # --- robot ----------------------------------------------------------------------
+    def _set_robot(self, robot: Robot) -> None:
+        self.robot = robot
+        q0 = robot.configurations.get(START_CONFIGURATION, robot.q_home)
+        self.q = np.clip(np.asarray(q0, float)[: robot.n_actuated],
+                         self.lower, self.upper)
+        self.target = None
+        self.ik = None
+        self._swept = None
+        self.reset_path()
+
+    def open(self, source) -> bool:
+        """Open a library robot, robot file, URDF or xacro; False + message on error."""
+        try:
+            robot = open_robot(source)
+        except (ValueError, OSError, ImportError) as exc:
+            self.message = f"cannot open {source!s}: {exc}"
+            return False
+        self._set_robot(robot)
+        self.message = f"opened {robot.name}"
+        return True
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower limits [rad] of the slider coordinates."""
+        return self.robot.lower[: self.robot.n_actuated]
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper limits [rad] of the slider coordinates."""
+        return self.robot.upper[: self.robot.n_actuated]
+
+    @property
+    def q_full(self) -> np.ndarray:
+        """All joint values [rad] (``coupling @ q`` for a coupled arm)."""
+        C = self.robot.coupling
+        return self.q.copy() if C is None else C @ self.q
+
+    def rpf_summary(self) -> dict:
+        """K, kind and the RPF verdict (strings for display)."""
+        r = self.robot
+        reason = getattr(r, "rpf_reason", "")
+        try:
+            K = " ".join(f"{k:+d}" for k in r.K)
+            kind = r.kind
+        except NotRPFError as exc:
+            K, kind, reason = "-", "non-RPF", reason or str(exc)
+        if r.is_rpf:
+            verdict = "near-RPF" if getattr(r, "is_near_rpf", False) else "RPF"
+        else:
+            verdict = "not RPF"
+            if not reason:
+                try:
+                    r.check_rpf()
+                except NotRPFError as exc:
+                    reason = str(exc)
+        return {"K": K, "kind": kind, "verdict": verdict, "reason": reason}
+
+    def dh_rows(self) -> list[dict]:
+        """The D-H table in mm and degrees, one dict per joint (keys `DH_FIELDS`)."""
+        r = self.robot
+        return [
+            {"a_mm": 1000 * r.a[i], "d_mm": 1000 * r.d[i],
+             "alpha_deg": float(np.rad2deg(r.alpha[i])),
+             "offset_deg": float(np.rad2deg(r.theta_offset[i])),
+             "sign": int(r.joint_sign[i]),
+             "lower_deg": float(np.rad2deg(r.lower[i])),
+             "upper_deg": float(np.rad2deg(r.upper[i]))}
+            for i in range(r.n)
+        ]
+
+    def data_flags(self) -> dict[str, bool]:
+        """Which data the robot carries (for the Robot panel)."""
+        r = self.robot
+        return {"inertials": r.inertials is not None, "motors": r.motors is not None,
+                "coupling": r.coupling is not None,
+                "finite velocity limits": bool(np.isfinite(r.velocity_limit).all())}
+
+    def edit_dh(self, row: int, field: str, value) -> bool:
+        """Change one D-H entry (units of `DH_FIELDS`) and rebuild the robot.
+
+        Returns False, with the reason in `message`, for a non-number, an alpha
+        outside `ALPHA_CHOICES_DEG`, a sign other than +-1, or a table the `Robot`
+        validation rejects; the robot is then unchanged.
+        """
+        r = self.robot
+        what = f"joint {row + 1} {field}"
+        try:
+            if field not in DH_FIELDS:
+                raise ValueError(f"unknown D-H column {field!r}; "
+                                 f"use one of {DH_FIELDS}")
+            if not 0 <= int(row) < r.n:
+                raise ValueError(f"joint row must be 1..{r.n}, got {row + 1}")
+            v = _number(value, what)
+            arrays = {"a": r.a.copy(), "d": r.d.copy(), "alpha": r.alpha.copy(),
+                      "theta_offset": r.theta_offset.copy(),
+                      "joint_sign": r.joint_sign.copy()}
+            if field == "a_mm":
+                arrays["a"][row] = v / 1000
+            elif field == "d_mm":
+                arrays["d"][row] = v / 1000
+            elif field == "alpha_deg":
+                if v not in ALPHA_CHOICES_DEG:
+                    raise ValueError(f"{what}: alpha must be one of "
+                                     f"{ALPHA_CHOICES_DEG} deg, got {v:g}")
+                arrays["alpha"][row] = np.deg2rad(v)
+            elif field == "offset_deg":
+                arrays["theta_offset"][row] = np.deg2rad(v)
+            else:
+                if v not in (-1.0, 1.0):
+                    raise ValueError(f"{what}: joint sign must be +1 or -1, got {v:g}")
+                arrays["joint_sign"][row] = v
+            robot = r.replace(**arrays)
+        except ValueError as exc:
+            self.message = f"error: {exc}"
+            return False
+        q = self.q
+        self._set_robot(robot)
+        self.q = np.clip(q, self.lower, self.upper)
+        self.message = f"{what} set to {v:g}"
+        return True
+
+    # --- move -------------------------------------------------------------------------
+    def set_q(self, q) -> bool:
+        """Set the slider coordinates [rad] (clipped to the limits)."""
+        try:
+            q = tf.check_finite(q, "q", (self.robot.n_actuated,))
+        except ValueError as exc:
+            self.message = f"error: {exc}"
+            return False
+        self.q = np.clip(q, self.lower, self.upper)
+        return True
+
+    def flange_pose(self) -> np.ndarray:
+        """``robot.fk`` at the current joints [m]."""
+        return self.robot.fk(self.q_full)
+
+    def pose_readout(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position [mm] and URDF roll-pitch-yaw [deg] of the end frame."""
+        T = self.flange_pose()
+        return 1000 * T[:3, 3], np.rad2deg(tf.rpy_from_matrix(T[:3, :3]))
+
+    def singularity(self) -> dict:
+        """The singularity measures at the current joints and a warning text.
+
+        Keys ``c_b_m``, ``c_i_m``, ``sin_theta5``, ``manipulability``, ``sigma_min``
+        (from `rpf.singularity.analyze`, local flange Jacobian), ``kinds`` and
+        ``warning`` ("" when far from every condition). For a non-RPF arm only the
+        Jacobian measures are given (`rpf.singularity.measures`).
+        """
+        from rpf import singularity
+
+        if not self.robot.is_rpf:
+            from rpf.jacobian import jacobian
+
+            _, w, _, smin = singularity.measures(
+                jacobian(self.robot, self.q_full, frame="local"))
+            return {"manipulability": float(w), "sigma_min": float(smin),
+                    "kinds": (), "warning": ""}
+        rep = singularity.analyze(self.robot, self.q_full)
+        near = []
+        if np.rad2deg(rep.boundary_angle) < NEAR_SINGULAR_ANGLE_DEG:
+            near.append("boundary (arm stretched or folded)")
+        if abs(rep.c_i) < NEAR_SINGULAR_DISTANCE_M:
+            near.append("interior (wrist centre near the joint-1 axis)")
+        if np.rad2deg(rep.wrist_angle) < NEAR_SINGULAR_ANGLE_DEG:
+            near.append("wrist (axes 4 and 6 aligned)")
+        warning = ("close to a singularity: " + ", ".join(near)) if near else ""
+        return {"c_b_m": rep.c_b, "c_i_m": rep.c_i,
+                "sin_theta5": float(np.sin(rep.theta[4])),
+                "manipulability": rep.manipulability, "sigma_min": rep.sigma_min,
+                "kinds": rep.kinds, "warning": warning}
+
+    # --- inverse kinematics -----------------------------------------------------------
+    def set_target(self, T) -> bool:
+        """Solve the eight branches of target pose T [m]; False + message on error."""
+        from rpf import ik
+
+        try:
+            T = tf.check_pose(T, "target pose")
+            self.robot.check_rpf()
+            self.ik = ik.solve(self.robot, T, q_seed=self.q_full)
+        except ValueError as exc:
+            self.target, self.ik = None, None
+            self.message = f"IK: {exc}"
+            return False
+        self.target = np.array(T)
+        self.message = f"IK: {int(self.ik.n_valid)} of 8 branches exist"
+        return True
+
+    @property
+    def branches(self) -> list[Branch]:
+        """The eight branches of the target in the thesis order ([] without one)."""
+        if self.ik is None:
+            return []
+        from rpf import ik
+
+        cand = ik.within_limits(self.robot, self.ik)
+        out = []
+        for i in range(8):
+            rows = np.flatnonzero(cand.branch == i)
+            if not self.ik.valid[i]:
+                status, ql = "unreachable", None
+            elif rows.size:
+                k = rows[np.argmin(np.abs(cand.q[rows] - self.q).max(axis=1))]
+                status, ql = "valid", cand.q[k].copy()
+            else:
+                status, ql = "out of limits", None
+            cfg = tuple(int(c) for c in self.ik.config[i])
+            out.append(Branch(i, cfg, branch_label(cfg), status,
+                              self.ik.q[i].copy(), ql))
+        return out
+
+    def apply_branch(self, index: int) -> bool:
+        """Put the arm on branch ``index``; False + message unless it is valid."""
+        bs = self.branches
+        if not 0 <= index < len(bs):
+            self.message = "no IK target: drag the target frame first"
+            return False
+        b = bs[index]
+        if b.q_limits is None:
+            self.message = f"{b.label} is {b.status}: the arm stays where it is"
+            return False
+        self.q = b.q_limits.copy()
+        self.message = f"arm moved to {b.label}"
+        return True
+
+    # --- workspace --------------------------------------------------------------------
+    def workspace(self, **kw):
+        """`rpf.workspace.envelope_123` of the wrist centre (cached per robot)."""
+        if self._swept is None:
+            from rpf import workspace
+
+            self.robot.check_rpf()
+            self._swept = workspace.envelope_123(self.robot, **kw)
+        return self._swept
+
+    def section_23(self, **kw) -> list[np.ndarray]:
+        """The 2-3 section [m, world] at the joint-1 angle closest to the current one.
+
+        The boundary loops of the swept envelope's ``sheets`` at that theta1.
+        """
+        sw = self.workspace(**kw)
+        theta1 = self.robot.theta(self.q_full)[0]
+        k = int(np.argmin(np.abs(tf.wrap_to_pi(sw.thetas - theta1))))
+        return [s[k] for s in sw.sheets]
+
+    # --- exports ----------------------------------------------------------------------
+    def exports(self) -> dict[str, tuple[str, callable]]:
+        """Available exports: label -> (file name, function returning the text).
+
+        MJCF and OPW YAML appear only when the library has them.
+        """
+        stem = "".join(c if c.isalnum() else "_" for c in self.robot.name).strip("_")
+        out = {"robot file (TOML)": (f"{stem}.toml", _dumps),
+               "URDF": (f"{stem}.urdf", rpf.to_urdf)}
+        to_mjcf = getattr(rpf, "to_mjcf", None)
+        if to_mjcf is not None:
+            out["MJCF"] = (f"{stem}.xml", to_mjcf)
+        to_yaml = getattr(rpf.opw, "to_yaml", None)
+        if to_yaml is not None and self.robot.is_rpf:
+            out["OPW YAML"] = (f"{stem}_opw.yaml", to_yaml)
+        return out
+
+    def export(self, label: str) -> tuple[str, str] | None:
+        """(file name, text) of one export, or None + message on error."""
+        try:
+            name, func = self.exports()[label]
+            return name, func(self.robot)
+        except (KeyError, ValueError) as exc:
+            self.message = f"export {label}: {exc}"
+            return None
+
+
+def _dumps(robot: Robot) -> str:
+    from rpf.formats.toml_write import dumps
+
+    return dumps(robot)
+
+
+def open_robot(source) -> Robot:
+    """A `Robot` from a Robot, library name, robot file, URDF / xacro path or text."""
+    if isinstance(source, Robot):
+        return source
+    text = str(source)
+    suffix = Path(text).suffix.lower()
+    if suffix in (".urdf", ".xacro") or text.lstrip().startswith("<"):
+        from_urdf = getattr(rpf, "from_urdf", None)
+        if from_urdf is None:
+            raise ValueError("opening a URDF/xacro needs rpf.from_urdf, which this "
+                             "version of rpf does not have yet")
+        return from_urdf(text)
+    return rpf.load_robot(text)
+
