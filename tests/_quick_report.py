@@ -1,0 +1,30 @@
+"""One quick report per test session, shared by the report tests (HTML, provenance).
+
+Only the sections the checks need are built: robot_models (robot provenance texts and
+figures), inverse_kinematics, dynamics and motors_control (the widest tables, the
+"gain margin >= 10 dB" prose). A section broken by unrelated work is written into the
+report as failed; the page is still checked.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+REPORT_SECTIONS = ("robot_models", "inverse_kinematics", "dynamics", "motors_control")
+"""The sections of the shared quick report."""
+
+_CACHE: dict[str, Path] = {}
+
+
+def quick_report(tmp_path_factory) -> Path:
+    """The folder of the session's quick report (built on first use)."""
+    if "dir" not in _CACHE:
+        from rpf.report import ReportSectionError, reproduce
+
+        out = tmp_path_factory.mktemp("quick_report")
+        try:
+            reproduce(out, quick=True, only=list(REPORT_SECTIONS))
+        except ReportSectionError:
+            pass  # failures are in the report; these tests check the page itself
+        _CACHE["dir"] = out
+    return _CACHE["dir"]
