@@ -45,7 +45,11 @@ _LAZY_MODULES = {
     "errors",
     "studio",
 }
-_LAZY_FUNCS = {"build_model": "model", "load_example_robot": "model"}
+_LAZY_FUNCS = {
+    "build_model": "model",
+    "load_example_robot": "model",
+    "from_urdf": "formats.urdf_import",
+}
 # file formats live in rpf.formats; these short names stay as they were
 _FORMAT_MODULES = {
     "opw": "rpf.formats.opw",
@@ -63,6 +67,7 @@ __all__ = [
     "RobotFileError",
     "UnknownRobotError",
     "build_model",
+    "from_urdf",
     "list_robots",
     "load_example_robot",
     "load_robot",

@@ -1,0 +1,294 @@
+"""URDF / xacro import: a ``Robot`` from a real robot description (layer 1).
+
+``from_urdf`` reads a ``.urdf`` or ``.xacro`` file or URDF text, finds the serial
+chain of revolute joints from a base link to a tip link, fits standard D-H frames to
+the joint axes at q = 0 (``rpf.formats._dh_fit``), keeps the URDF's joint values as
+q (same order, sign and zero: ``robot.fk(q)`` is the URDF transform base -> tip) and
+its limits, and moves every link's ``<inertial>`` into the D-H link frames.
+``import_urdf`` returns the same robot with the chain and a list of RPF checks, for
+``rpf import``. See ``docs/import.md``.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rpf import transforms as tf
+from rpf.formats import _dh_fit
+from rpf.formats._rpf_checks import RpfCheck, rpf_checks
+from rpf.formats._urdf_tree import (
+    MOVABLE_TYPES,
+    UrdfImportError,
+    UrdfTree,
+    find_chain,
+    parse_tree,
+)
+from rpf.robot import Robot
+
+CONTINUOUS_LIMIT_RAD: float = np.pi
+"""Position limits [-pi, pi] of a ``continuous`` joint: every angle once, so each IK
+branch has one representative within the limits."""
+
+__all__ = [
+    "CONTINUOUS_LIMIT_RAD",
+    "SideBranchWarning",
+    "UrdfImport",
+    "UrdfImportError",
+    "from_urdf",
+    "import_urdf",
+]
+
+
+class SideBranchWarning(UserWarning):
+    """Links hang off the chain through movable joints; their masses are left out."""
+
+
+@dataclass(frozen=True)
+class UrdfImport:
+    """Result of ``import_urdf``: the robot and how it was found.
+
+    ``joints`` are the URDF names of the actuated chain joints (robot joints 1..n),
+    ``links`` the chain's links from base to tip, ``side_branches`` the joints that
+    leave the chain (their subtrees are not modelled), ``checks`` the RPF conditions
+    measured on the D-H table.
+    """
+
+    robot: Robot
+    source: str
+    base_link: str
+    tip_link: str
+    joints: tuple[str, ...]
+    links: tuple[str, ...]
+    side_branches: tuple[str, ...]
+    checks: tuple[RpfCheck, ...]
+
+
+def _read_source(source, package_paths) -> tuple[str, str]:
+    """(URDF text, label for messages) of a path or URDF text."""
+    if isinstance(source, Path) or (
+        isinstance(source, str) and not source.lstrip().startswith("<")
+    ):
+        path = Path(source)
+        if path.suffix == ".xacro" or path.name.endswith(".urdf.xacro"):
+            from rpf.formats.xacro import expand
+
+            return expand(path, package_paths), str(path)
+        if not path.is_file():
+            raise UrdfImportError(f"{path}: no such URDF file")
+        text = path.read_text(encoding="utf-8")
+        if "xmlns:xacro" in text or "<xacro:" in text:
+            from rpf.formats.xacro import expand
+
+            return expand(path, package_paths), str(path)
+        return text, str(path)
+    if not isinstance(source, str):
+        raise TypeError(
+            f"source must be a path or URDF text, got {type(source).__name__}"
+        )
+    return source, "URDF text"
+
+
+def _link_poses(tree: UrdfTree, base: str) -> dict[str, np.ndarray]:
+    """Pose of every link below ``base`` in the base frame at q = 0."""
+    poses = {base: np.eye(4)}
+    stack = [base]
+    while stack:
+        link = stack.pop()
+        for jn in tree.children[link]:
+            j = tree.joints[jn]
+            poses[j.child] = poses[link] @ j.origin
+            stack.append(j.child)
+    return poses
+
+
+def _bodies(tree, chain_joints, tip):
+    """Links of each moving body (fixed-joint groups) and the side-branch joints."""
+    on_chain = set(chain_joints)
+    bodies: list[list[str]] = []
+    side: list[str] = []
+    for jn in chain_joints:
+        start = tree.joints[jn].child
+        body, stack = [], [start]
+        while stack:
+            link = stack.pop()
+            body.append(link)
+            for cj in tree.children[link]:
+                j = tree.joints[cj]
+                if j.type == "fixed":
+                    stack.append(j.child)
+                elif cj not in on_chain:
+                    side.append(cj)
+        bodies.append(body)
+    return bodies, side
+
+
+def _check_chain(tree: UrdfTree, path: list[str]) -> list[str]:
+    actuated = []
+    for jn in path:
+        j = tree.joints[jn]
+        if j.type == "fixed":
+            continue
+        where = f"{tree.source}: joint {jn!r}"
+        if j.type not in MOVABLE_TYPES:
+            raise UrdfImportError(
+                f"{where} is {j.type}; rpf imports serial chains of revolute and "
+                f"continuous joints only (choose another --base/--tip to leave it out)"
+            )
+        if j.mimic is not None:
+            raise UrdfImportError(
+                f"{where} mimics joint {j.mimic!r} and lies on the chain from base "
+                f"to tip; rpf needs independent joints on the chain"
+            )
+        actuated.append(jn)
+    if not actuated:
+        raise UrdfImportError(
+            f"{tree.source}: no revolute or continuous joint between the base and "
+            f"the tip link"
+        )
+    return actuated
+
+
+def _limit(value, default):
+    return default if value is None or not np.isfinite(value) or value <= 0 else value
+
+
+def import_urdf(
+    source,
+    *,
+    base_link: str | None = None,
+    tip_link: str | None = None,
+    name: str | None = None,
+    package_paths=(),
+) -> UrdfImport:
+    """Import a URDF/xacro chain; the robot plus the chain and its RPF checks.
+
+    Parameters are those of `from_urdf`.
+    """
+    text, label = _read_source(source, package_paths)
+    tree = parse_tree(text, label)
+    base, tip, path = find_chain(tree, base_link, tip_link)
+    actuated = _check_chain(tree, path)
+    poses = _link_poses(tree, base)
+    points, dirs = [], []
+    for jn in actuated:
+        j = tree.joints[jn]
+        T = poses[j.parent] @ j.origin
+        points.append(T[:3, 3])
+        dirs.append(T[:3, :3] @ j.axis)
+    fit = _dh_fit.fit_dh(np.array(points), np.array(dirs), poses[tip])
+    n = len(actuated)
+    joints = [tree.joints[jn] for jn in actuated]
+    lower = [-CONTINUOUS_LIMIT_RAD if j.type == "continuous" else j.lower
+             for j in joints]
+    upper = [CONTINUOUS_LIMIT_RAD if j.type == "continuous" else j.upper
+             for j in joints]
+    bodies, side = _bodies(tree, actuated, tip)
+    inertials = None
+    if any(tree.links[link] is not None for body in bodies for link in body):
+        inertials = []
+        for i, body in enumerate(bodies):
+            T_inv = tf.invert_pose(fit.frames[i + 1])
+            parts = [
+                _dh_fit.inertial_in_frame(
+                    T_inv @ poses[link], u.origin, u.mass, u.inertia
+                )
+                for link in body
+                if (u := tree.links[link]) is not None
+            ]
+            inertials.append(_dh_fit.merge_inertials(parts))
+    if side:
+        warnings.warn(
+            f"{label}: joints {side} leave the chain {base!r} -> {tip!r} (levers, "
+            f"balancers, grippers): their links' masses are left out of the dynamics",
+            SideBranchWarning,
+            stacklevel=3,
+        )
+    robot = Robot.from_dh(
+        name or tree.name,
+        a=fit.a,
+        d=fit.d,
+        alpha=fit.alpha,
+        theta_offset=fit.theta_offset,
+        joint_sign=fit.joint_sign,
+        lower=lower,
+        upper=upper,
+        velocity_limit=[_limit(j.velocity, np.inf) for j in joints],
+        effort_limit=[_limit(j.effort, np.inf) for j in joints],
+        base=fit.base,
+        tool=fit.tool,
+        inertials=inertials,
+        configurations={"zero": np.zeros(n)},
+        source=f"imported by rpf.from_urdf from {label}, chain {base} -> {tip} "
+        f"(joints {', '.join(actuated)})",
+        notes="q = the URDF joint values (order, sign, zero); velocity/effort "
+        "limits given as 0 or absent in the URDF are unknown (inf)",
+    )
+    chain_links = [base] + [tree.joints[jn].child for jn in path]
+    return UrdfImport(
+        robot=robot,
+        source=label,
+        base_link=base,
+        tip_link=tip,
+        joints=tuple(actuated),
+        links=tuple(chain_links),
+        side_branches=tuple(side),
+        checks=tuple(rpf_checks(robot)),
+    )
+
+
+def from_urdf(
+    source,
+    *,
+    base_link: str | None = None,
+    tip_link: str | None = None,
+    name: str | None = None,
+    package_paths=(),
+) -> Robot:
+    """Import a robot from a URDF or xacro file, or URDF text.
+
+    Parameters
+    ----------
+    source : str or Path
+        A ``.urdf`` or ``.xacro`` path, or URDF text (starting with ``<``).
+    base_link : str, optional
+        First link of the chain; default the root link.
+    tip_link : str, optional
+        Last link; default ``tool0``, else ``flange``, else the deepest link.
+    name : str, optional
+        Robot name; default the URDF ``<robot name>``.
+    package_paths : sequence of str or Path
+        Folders searched for ``$(find PKG)`` packages of a xacro file.
+
+    Returns
+    -------
+    Robot
+        q = the URDF joint values (order, sign, zero), so ``robot.fk(q)`` is the
+        URDF pose of ``tip_link`` in ``base_link`` [m]; limits from ``<limit>``
+        (continuous joints: +-``CONTINUOUS_LIMIT_RAD``; velocity/effort 0 or absent:
+        inf); inertials in the D-H frames when the chain has ``<inertial>`` elements.
+
+    Raises
+    ------
+    UrdfImportError
+        Malformed file, loop, unknown link, no chain to the tip, a prismatic or
+        mimic joint on the chain, non-finite numbers, unresolvable ``$(find PKG)``.
+
+    Examples
+    --------
+    >>> import rpf
+    >>> urdf = rpf.to_urdf(rpf.load_robot("abb_irb1400"))
+    >>> robot = from_urdf(urdf)
+    >>> robot.n, robot.is_rpf
+    (6, True)
+    """
+    return import_urdf(
+        source,
+        base_link=base_link,
+        tip_link=tip_link,
+        name=name,
+        package_paths=package_paths,
+    ).robot
