@@ -12,6 +12,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from rpf import _jit
 from rpf import transforms as tf
 from rpf.errors import NotRPFError, NotSphericalWristError, RobotDefinitionError
 
@@ -385,6 +386,9 @@ class Robot:
 
         The tool transform is not applied; ``fk`` applies it.
         """
+        out = _jit.fk_frames(self, q)  # numba kernel; None: checks + numpy below
+        if out is not None:
+            return out
         A = self.dh_matrices(q)
         out = np.empty(A.shape[:-3] + (self.n + 1, 4, 4))
         out[..., 0, :, :] = self.base
@@ -397,6 +401,9 @@ class Robot:
 
         A batch q of shape (N, n) gives (N, 4, 4), computed without a loop over N.
         """
+        T = _jit.fk(self, q)  # numba kernel; None: checks + numpy below
+        if T is not None:
+            return T
         A = self.dh_matrices(q)
         T = np.broadcast_to(self.base, A.shape[:-3] + (4, 4))
         for i in range(self.n):

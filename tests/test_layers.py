@@ -17,6 +17,7 @@ LAYERS = {
     "transforms": 0,
     "errors": 0,
     "_data_paths": 0,
+    "_jit": 0,
     "refdata": 0,
     "robot": 1,
     "formats": 1,
@@ -36,6 +37,7 @@ LAYERS = {
     "report": 5,
     "cli": 5,
     "studio": 5,
+    "reach": 4,
 }
 THIRD_PARTY_MIN_LAYER = {"pinocchio": 2, "control": 3, "matplotlib": 5}
 
