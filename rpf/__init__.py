@@ -41,6 +41,7 @@ _LAZY_MODULES = {
     "transforms",
     "units",
     "formats",
+    "reach",
     "robot",
     "errors",
     "studio",
