@@ -17,6 +17,9 @@ The world frame is rpf's world (``robot.base`` is the pose of D-H frame 0 in it)
 
 from __future__ import annotations
 
+import math
+import weakref
+
 import numpy as np
 import pinocchio as pin
 
@@ -44,6 +47,12 @@ REFERENCE_FRAMES: dict[str, pin.ReferenceFrame] = {
     "local_world_aligned": pin.ReferenceFrame.LOCAL_WORLD_ALIGNED,
 }
 """Names accepted by ``frame=`` and the Pinocchio reference frame they mean."""
+
+
+# the previous call: weakref(robot), frame, link, model, data, frame id, q shape,
+# Pinocchio reference frame
+_LAST: list = [lambda: None, None, None, None, None, None, None, None]
+_FLOAT = np.dtype(np.float64)
 
 
 def _reference(frame: str) -> pin.ReferenceFrame:
@@ -83,12 +92,23 @@ def jacobian(robot, q, *, frame: str = "world", link: str = END_FRAME):
     >>> J.shape
     (6, 6)
     """
+    last = _LAST
+    if (last[1] is frame and last[2] is link and last[0]() is robot
+            and type(q) is np.ndarray and q.shape == last[6] and q.dtype is _FLOAT
+            and math.isfinite(sum(q.tolist()))):
+        # the hot path: the robot, frame and link of the previous call, one
+        # float64 q; the checks are as cheap as they get
+        return pin.computeFrameJacobian(last[3], last[4], q, last[5], last[7])
     ref = _reference(frame)
     model, data = model_data(robot)
     fid = end_frame_id(model, link)
+    if isinstance(robot, Robot):
+        last[:] = (weakref.ref(robot), frame, link, model, data, fid, (model.nq,),
+                   ref)
     arr = np.asarray(q, dtype=float)
-    if arr.shape == (model.nq,) and np.isfinite(arr).all():  # fast path: one q
-        return pin.computeFrameJacobian(model, data, arr, fid, ref).copy()
+    if arr.shape == (model.nq,) and np.isfinite(arr).all():  # one q
+        # computeFrameJacobian returns a new array (it owns its data)
+        return pin.computeFrameJacobian(model, data, arr, fid, ref)
     q = tf.check_finite(q, "q", (..., model.nq))
     flat = q.reshape(-1, model.nq)
     out = np.empty((flat.shape[0], 6, model.nv))
