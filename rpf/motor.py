@@ -39,6 +39,9 @@ THESIS_TABLE_6_1: dict[str, tuple[float, ...]] = {
 }
 """Thesis Table 6.1 as printed; see `thesis_motors` for the unit conversions."""
 
+MAX_STEADY_STATE_POINTS: int = 10_000_000
+"""Most samples `steady_state` computes (voltages x points; 8 arrays of 80 MB)."""
+
 CORKE_WRIST_DAMPING_NMS_RAD: tuple[float, float, float] = (71.2e-6, 82.6e-6, 36.7e-6)
 """Published motor-side viscous friction of joints 4-6 (Corke and Armstrong 1994)."""
 
@@ -120,9 +123,8 @@ class DCMotor:
         """
         if robot.motors is None:
             raise ValueError(f"robot {robot.name!r} has no motor data")
-        if not 0 <= int(joint) < robot.n:
-            raise ValueError(f"joint index must be in 0..{robot.n - 1}, got {joint}")
-        m = robot.motors[int(joint)]
+        joint = joint_index(joint, robot.n)
+        m = robot.motors[joint]
         if v_max is None:
             v_max = m.max_voltage if np.isfinite(m.max_voltage) else V_MAX_THESIS_V
         return cls(
@@ -138,7 +140,7 @@ class DCMotor:
             stall_torque=m.stall_torque,
             breakaway_torque=m.breakaway_torque,
             rated_speed=m.rated_speed,
-            name=f"{robot.name} motor {int(joint) + 1}",
+            name=f"{robot.name} motor {joint + 1}",
         )
 
     # --- derived quantities ---
@@ -263,6 +265,21 @@ class DCMotor:
         return v
 
 
+def joint_index(joint, n: int) -> int:
+    """``joint`` as a 0-based joint index in 0..n-1; TypeError/ValueError otherwise.
+
+    Only integers count: a float such as 1.7 (or 2.0) is rejected instead of being
+    truncated to another joint.
+    """
+    if isinstance(joint, bool) or not isinstance(joint, int | np.integer):
+        raise TypeError(
+            f"joint index must be an integer in 0..{n - 1}, got {joint!r}"
+        )
+    if not 0 <= int(joint) < n:
+        raise ValueError(f"joint index must be in 0..{n - 1}, got {joint}")
+    return int(joint)
+
+
 _REQUIRED_POSITIVE = (
     "resistance",
     "inductance",
@@ -321,8 +338,17 @@ def steady_state(motor: DCMotor, voltages=None, n_points: int = 201) -> SteadySt
     v = np.atleast_1d(np.asarray(voltages, dtype=float))
     if v.ndim != 1 or not np.all(np.isfinite(v)) or np.any(v <= 0.0):
         raise ValueError(f"voltages must be finite and > 0 V, got {voltages}")
-    if int(n_points) < 2:
-        raise ValueError(f"n_points must be >= 2, got {n_points}")
+    if (isinstance(n_points, bool) or not isinstance(n_points, int | np.integer)
+            or not 2 <= n_points <= MAX_STEADY_STATE_POINTS):
+        raise ValueError(
+            f"n_points must be an integer in 2..{MAX_STEADY_STATE_POINTS} "
+            f"(MAX_STEADY_STATE_POINTS), got {n_points!r}"
+        )
+    if v.size > MAX_STEADY_STATE_POINTS // int(n_points):
+        raise ValueError(
+            f"{v.size} voltages x {n_points} points is more than "
+            f"MAX_STEADY_STATE_POINTS = {MAX_STEADY_STATE_POINTS} samples"
+        )
     frac = np.linspace(0.0, 1.0, int(n_points))
     current = np.outer(v / motor.resistance, frac)
     speed = (v[:, None] - motor.resistance * current) / motor.back_emf  # Eq. 164

@@ -22,3 +22,233 @@ def test_fk_complex_q_rejected_gh10(puma):
         puma.fk(np.array([0, 0, 0, 0, 0, 1j]))
     with pytest.raises(TypeError, match="q must be real"):
         puma.fk([0, 0, 0, 0, 0, 0.5 + 0j])
+
+
+# --- class 6: NaN out of dynamics, shapes, empty batches --------------------------
+
+pytest.importorskip("pinocchio")
+from rpf import dynamics as D  # noqa: E402
+
+N = 6
+ZERO = np.zeros(N)
+
+
+def _with(value, k=2):
+    x = np.zeros(N)
+    x[k] = value
+    return x
+
+
+CALLS: dict = {
+    "inverse_dynamics": (D.inverse_dynamics, ("q", "qd", "qdd")),
+    "mass_matrix": (D.mass_matrix, ("q",)),
+    "gravity_torque": (D.gravity_torque, ("q",)),
+    "bias_torque": (D.bias_torque, ("q", "qd")),
+    "coriolis_torque": (D.coriolis_torque, ("q", "qd")),
+    "coriolis_matrix": (D.coriolis_matrix, ("q", "qd")),
+    "forward_dynamics": (D.forward_dynamics, ("q", "qd", "tau")),
+    "separate": (D.separate, ("q",)),
+    "motor_voltage": (D.motor_voltage, ("q", "qd", "qdd")),
+    "motor_inverse_dynamics": (D.motor_inverse_dynamics, ("q", "qd", "qdd")),
+    "voltage_forward_dynamics": (D.voltage_forward_dynamics, ("q", "qd", "voltage")),
+    "electromechanical_derivatives": (D.electromechanical_derivatives,
+                                      ("q", "qd", "current", "voltage")),
+    "motor_from_joint": (D.motor_from_joint, ("q",)),
+    "joint_from_motor": (D.joint_from_motor, ("theta_m",)),
+}
+"""Every public dynamics function taking joint data: (function, argument names)."""
+
+
+@pytest.mark.parametrize("fn_name", CALLS)
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_dynamics_nonfinite_input_names_argument_gh10(puma, fn_name, bad):
+    fn, names = CALLS[fn_name]
+    for k, name in enumerate(names):
+        args = [ZERO] * len(names)
+        args[k] = _with(bad)
+        with pytest.raises(ValueError, match=rf"^{name} contains NaN or inf"):
+            fn(puma, *args)
+
+
+@pytest.mark.parametrize("fn_name", CALLS)
+def test_dynamics_wrong_shape_names_argument_and_shape_gh10(puma, fn_name):
+    fn, names = CALLS[fn_name]
+    for k, name in enumerate(names):
+        for shape in [(5,), (2, 5), (2, 3, 6), ()]:
+            args = [ZERO] * len(names)
+            args[k] = np.zeros(shape)
+            with pytest.raises(
+                ValueError, match=rf"^{name} must have shape \(6,\) or \(N, 6\)"
+            ):
+                fn(puma, *args)
+
+
+@pytest.mark.parametrize("fn_name", CALLS)
+def test_dynamics_complex_input_rejected_gh10(puma, fn_name):
+    fn, names = CALLS[fn_name]
+    args = [ZERO + 0j] + [ZERO] * (len(names) - 1)
+    with pytest.raises(TypeError, match=f"^{names[0]} must be real"):
+        fn(puma, *args)
+
+
+@pytest.mark.parametrize("fn_name", CALLS)
+def test_dynamics_empty_batch_gives_empty_result_gh10(puma, fn_name, rng):
+    fn, names = CALLS[fn_name]
+    empty = fn(puma, *[np.zeros((0, N))] * len(names))
+    batch = [rng.uniform(-1, 1, (3, N)) for _ in names]
+    full = fn(puma, *batch)
+    outs = (empty, full) if isinstance(full, tuple) else ((empty,), (full,))
+    for e, f in zip(*outs, strict=True):
+        assert e.shape == (0, *f.shape[1:])
+        assert e.dtype == np.float64
+
+
+@pytest.mark.parametrize("fn_name", CALLS)
+def test_dynamics_batch_equals_rows_gh10(puma, fn_name, rng):
+    fn, names = CALLS[fn_name]
+    batch = [rng.uniform(-1, 1, (3, N)) for _ in names]
+    full = fn(puma, *batch)
+    for i in range(3):
+        row = fn(puma, *[b[i] for b in batch])
+        pairs = zip(full, row, strict=True) if isinstance(row, tuple) else [
+            (full, row)]
+        for f, r in pairs:
+            np.testing.assert_allclose(f[i], r, rtol=1e-13, atol=1e-12)
+
+
+def test_dynamics_batch_lengths_differ_gh10(puma):
+    with pytest.raises(ValueError, match="batch lengths differ: q has 3, qd has 4"):
+        D.inverse_dynamics(puma, np.zeros((3, N)), np.zeros((4, N)), ZERO)
+    with pytest.raises(ValueError, match="batch lengths differ"):
+        D.forward_dynamics(puma, ZERO, np.zeros((2, N)), np.zeros((3, N)),
+                           damping=True)
+
+
+def test_dynamics_non_numeric_input_gh10(puma):
+    with pytest.raises(TypeError, match="q must be a numeric array"):
+        D.mass_matrix(puma, ["a"] * N)
+
+
+def test_motor_voltage_jerk_needs_one_state_gh10(puma):
+    with pytest.raises(ValueError, match="with qddd"):
+        D.motor_voltage(puma, np.zeros((2, N)), ZERO, ZERO, qddd=ZERO)
+    with pytest.raises(ValueError, match="qddd contains NaN"):
+        D.motor_voltage(puma, ZERO, ZERO, ZERO, qddd=_with(np.nan))
+
+
+def test_torque_from_separation_checks_shapes_gh10(puma):
+    A, B, C, G = D.separate(puma, ZERO)
+    with pytest.raises(ValueError, match="B must have shape"):
+        D.torque_from_separation(A, B[:, :3], C, G, ZERO, ZERO)
+    with pytest.raises(ValueError, match="qdd contains NaN"):
+        D.torque_from_separation(A, B, C, G, ZERO, _with(np.nan))
+
+
+# --- class 8: silently accepted values (motors, control, simulation) --------------
+
+
+def test_dcmotor_from_robot_rejects_non_integer_joint_gh10(puma):
+    from rpf.motor import DCMotor
+
+    for bad in (1.7, 2.0, True, "2", None):
+        with pytest.raises(TypeError, match="joint index must be an integer"):
+            DCMotor.from_robot(puma, bad)
+    with pytest.raises(ValueError, match="joint index must be in 0..5"):
+        DCMotor.from_robot(puma, 6)
+    assert DCMotor.from_robot(puma, np.int64(2)).name.endswith("motor 3")
+
+
+def test_steady_state_point_count_bounded_gh10():
+    from rpf.motor import MAX_STEADY_STATE_POINTS, steady_state, thesis_motors
+
+    m = thesis_motors()[0]
+    with pytest.raises(ValueError, match="n_points must be an integer"):
+        steady_state(m, n_points=2.5)
+    with pytest.raises(ValueError, match="MAX_STEADY_STATE_POINTS"):
+        steady_state(m, n_points=MAX_STEADY_STATE_POINTS + 1)
+
+
+@pytest.mark.parametrize("step", [0.0, -1e-3, np.nan, np.inf])
+def test_design_pi_rejects_bad_step_gh10(step):
+    from rpf.control import design_pi, design_pid, evaluate_pi
+    from rpf.motor import thesis_motors
+
+    m = thesis_motors()[0]
+    with pytest.raises(ValueError,
+                       match=r"step_rad must be a finite number > 0 \[rad\]"):
+        design_pi(m, 1.0, step_rad=step)
+    with pytest.raises(ValueError, match="step_rad"):
+        design_pid(m, 1.0, step_rad=step)
+    with pytest.raises(ValueError, match="step_rad"):
+        evaluate_pi(m, 1.0, 0.1, step_rad=step)
+
+
+def test_design_pi_rejects_bad_specs_gh10():
+    from rpf.control import design_pi, design_pid, thesis_pi
+    from rpf.motor import thesis_motors
+
+    m = thesis_motors()[0]
+    with pytest.raises(ValueError, match="ratio"):
+        design_pi(m, 1.0, ratio=np.nan)
+    with pytest.raises(ValueError, match="v_max"):
+        design_pi(m, 1.0, v_max=0.0)
+    with pytest.raises(ValueError, match="v_max"):
+        thesis_pi(m, v_max=-40.0)
+    with pytest.raises(ValueError, match="i_max"):
+        design_pid(m, 1.0, i_max=np.nan)
+    with pytest.raises(ValueError, match="overshoot_pct"):
+        design_pi(m, 1.0, overshoot_pct=-1.0)
+    with pytest.raises(ValueError, match="gain_margin_db"):
+        design_pi(m, 1.0, gain_margin_db=np.nan)
+    with pytest.raises(ValueError, match="load inertia"):
+        design_pi(m, np.nan)
+    with pytest.raises(ValueError, match="max_crossover"):
+        design_pi(m, 1.0, max_crossover=0.0)
+
+
+@pytest.fixture(scope="module")
+def sim_robot():
+    return rpf.load_robot("puma560_thesis")
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"dt_out": 0.0}, r"dt_out must be a finite number > 0 \[s\], got 0.0"),
+        ({"dt_out": -1e-3}, "dt_out must be a finite number > 0"),
+        ({"dt_out": np.nan}, "dt_out must be a finite number > 0"),
+        ({"duration": np.inf}, "duration must be a finite number > 0"),
+        ({"duration": -1.0}, "duration must be a finite number > 0"),
+        ({"duration": 1e7}, r"1e\+10 output samples \(about 8e\+03 GB\), more than "
+                            "MAX_OUTPUT_SAMPLES"),
+        ({"duration": 1.0, "dt_out": 1e-9}, "MAX_OUTPUT_SAMPLES"),
+        ({"duration": 1e-3, "dt_out": 1e-2}, "duration must exceed dt_out"),
+        ({"duration": "5"}, "duration must be a number"),
+        ({"method": "Euler"}, "method must be one of"),
+        ({"duration": 0.1, "rtol": 0.0}, "rtol must be a finite number > 0"),
+    ],
+)
+def test_simulate_rejects_bad_times_before_allocating_gh10(sim_robot, kwargs, match):
+    from rpf.sim import simulate
+
+    with pytest.raises((ValueError, TypeError), match=match):
+        simulate(sim_robot, **kwargs)
+
+
+def test_simulate_progress_reports_simulated_time(sim_robot):
+    from rpf.sim import simulate
+
+    seen = []
+    res = simulate(sim_robot, duration=0.05, dt_out=1e-2,
+                   progress=lambda t, end: seen.append((t, end)))
+    assert seen and all(end == pytest.approx(res.t[-1]) for _, end in seen)
+    assert max(t for t, _ in seen) == pytest.approx(res.t[-1])
+
+
+def test_link_inertias_rejects_bad_samples_gh10(sim_robot):
+    from rpf.sim import link_inertias
+
+    with pytest.raises(ValueError, match="q_samples contains NaN"):
+        link_inertias(sim_robot, _with(np.nan))
+    with pytest.raises(ValueError, match="q_samples must have shape"):
+        link_inertias(sim_robot, np.zeros((0, 6)))

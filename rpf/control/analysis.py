@@ -11,7 +11,7 @@ import control as ct
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from rpf.control.pi import PIDesign
+from rpf.control.pi import PIDesign, check_positive
 from rpf.motor import DCMotor
 
 
@@ -100,9 +100,11 @@ def joint_response(
     ``reference(t[0])``.
     """
     t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0):
-        raise ValueError("t must be an increasing 1-D array of >= 2 times")
-    v = motor.max_voltage if v_max is None else float(v_max)
+    if (t.ndim != 1 or t.size < 2 or not np.isfinite(t).all()
+            or np.any(np.diff(t) <= 0)):
+        raise ValueError("t must be an increasing 1-D array of >= 2 finite times [s]")
+    v = (motor.max_voltage if v_max is None
+         else check_positive(v_max, "v_max", "V", allow_inf=True))
     g, kt, kb = motor.gear_ratio, motor.torque_constant, motor.back_emf
     sign = np.sign(g)
     j_joint = g * g * motor.inertia + float(load_inertia)

@@ -39,6 +39,21 @@ BISECTION_STEPS: int = 30
 _W_MIN_RAD_S, _W_MAX_RAD_S = 1e-3, 1e6  # crossover search bracket [rad/s]
 
 
+def check_positive(value, name: str, unit: str, *, allow_inf: bool = False) -> float:
+    """``value`` as a float > 0 (finite unless ``allow_inf``); ValueError otherwise.
+
+    ``unit`` is printed in the message, e.g. ``check_positive(0, "step_rad",
+    "rad")`` raises "step_rad must be a finite number > 0 [rad], got 0".
+    """
+    if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+        raise TypeError(f"{name} must be a number [{unit}], got {value!r}")
+    v = float(value)
+    if not (v > 0.0 and (allow_inf or np.isfinite(v))):
+        kind = "a number > 0 (inf allowed)" if allow_inf else "a finite number > 0"
+        raise ValueError(f"{name} must be {kind} [{unit}], got {value!r}")
+    return v
+
+
 @dataclass(frozen=True, eq=False)
 class PIDesign:
     """A PI position loop of one joint, evaluated.
@@ -105,6 +120,18 @@ class PIDesign:
         )
 
 
+def check_specs(gain_margin_db, overshoot_pct, step_rad, load_inertia,
+                motor: DCMotor) -> None:
+    """The specs shared by `design_pi` and `design_pid`; ValueError naming one."""
+    if np.isnan(gain_margin_db) or gain_margin_db == np.inf:
+        raise ValueError(f"gain_margin_db must be a number < inf [dB], got "
+                         f"{gain_margin_db!r}")
+    if not overshoot_pct >= 0.0:
+        raise ValueError(f"overshoot_pct must be >= 0 [%], got {overshoot_pct!r}")
+    check_positive(step_rad, "step_rad", "rad")
+    motor.total_inertia(load_inertia)  # checks load_inertia
+
+
 def joint_plant(motor: DCMotor, load_inertia: float = 0.0) -> ct.TransferFunction:
     """Joint angle over voltage, P_m(s) / |G| [rad/V].
 
@@ -131,6 +158,8 @@ def evaluate_pi(
     kp, ki = float(kp), float(ki)
     if not (np.isfinite(kp) and np.isfinite(ki) and kp > 0 and ki >= 0):
         raise ValueError(f"PI gains must be finite, kp > 0, ki >= 0; got {kp}, {ki}")
+    step_rad = check_positive(step_rad, "step_rad", "rad")
+    motor.total_inertia(load_inertia)  # checks load_inertia
     plant = joint_plant(motor, load_inertia)
     ctrl = ct.tf([kp, ki], [1.0, 0.0])
     loop = ctrl * plant
@@ -220,7 +249,7 @@ def thesis_pi(
     >>> round(d.thesis_terms["Gain"], 1), round(d.phase_margin_deg, 1), d.stable
     (300.8, 64.0, True)
     """
-    v = motor.max_voltage if v_max is None else float(v_max)
+    v = motor.max_voltage if v_max is None else check_positive(v_max, "v_max", "V")
     gain = thesis_gain(motor, v)
     terms = {"K_P": motor.resistance, "K_I": motor.inductance, "Gain": gain, "v_max": v}
     return evaluate_pi(
@@ -288,11 +317,15 @@ def design_pi(
     >>> d.meets(), round(d.phase_margin_deg, 1), round(d.crossover, 1)
     (True, 65.0, 8.3)
     """
-    v = motor.max_voltage if v_max is None else float(v_max)
+    v = (motor.max_voltage if v_max is None
+         else check_positive(v_max, "v_max", "V", allow_inf=True))
     if not 0.0 < phase_margin_deg < 90.0:
         raise ValueError(f"phase margin must be in (0, 90) deg, got {phase_margin_deg}")
-    if ratio <= 1.0:
+    if not ratio > 1.0:
         raise ValueError(f"ratio (omega_c / PI corner) must be > 1, got {ratio}")
+    check_specs(gain_margin_db, overshoot_pct, step_rad, load_inertia, motor)
+    max_crossover = check_positive(max_crossover, "max_crossover", "rad/s",
+                                   allow_inf=True)
     target = phase_margin_deg + PM_GUARD_DEG + np.degrees(np.arctan(1.0 / ratio))
 
     def excess(w):
@@ -340,5 +373,5 @@ def design_pi(
     return design
 
 
-__all__ = ["PIDesign", "design_pi", "evaluate_pi", "joint_plant", "thesis_gain",
-           "thesis_pi"]
+__all__ = ["PIDesign", "check_positive", "design_pi", "evaluate_pi", "joint_plant",
+           "thesis_gain", "thesis_pi"]

@@ -25,6 +25,8 @@ from rpf.control.pi import (
     PM_MIN_DEG,
     TEST_STEP_RAD,
     PIDesign,
+    check_positive,
+    check_specs,
 )
 from rpf.motor import DCMotor
 
@@ -111,6 +113,8 @@ def evaluate_pid(
             f"PID gains must be finite, kp > 0, ki >= 0, kd >= 0, p_f > 0; got "
             f"{kp}, {ki}, {kd}, {pf}"
         )
+    step_rad = check_positive(step_rad, "step_rad", "rad")
+    motor.total_inertia(load_inertia)  # checks load_inertia
     draft = PIDesign(method, kp, ki, float(load_inertia), np.nan, np.nan, np.nan,
                      np.zeros(0), False, np.nan, np.nan, np.nan, float(step_rad),
                      np.nan, kd=kd, derivative_pole=pf)
@@ -149,7 +153,7 @@ def pid_gains(motor: DCMotor, load_inertia: float, crossover: float,
     of ``kp + ki / s + kd p_f s / (s + p_f)``.
     """
     p_m, p_e = plant_poles(motor, load_inertia)
-    wc = float(crossover)
+    wc = check_positive(crossover, "crossover", "rad/s")
     zi, pf = wc / ratio, filter_fraction * p_e
     jw = 1j * wc
     shape = (jw + zi) * (jw + p_m) / (jw * (jw + pf))
@@ -227,16 +231,19 @@ def design_pid(
     """
     if not 0.0 < phase_margin_deg < 90.0:
         raise ValueError(f"phase margin must be in (0, 90) deg, got {phase_margin_deg}")
-    if ratio <= 1.0:
+    if not ratio > 1.0:
         raise ValueError(f"ratio (omega_c / PI corner) must be > 1, got {ratio}")
     if not filter_fraction > 0.0:
         raise ValueError(f"filter_fraction must be > 0, got {filter_fraction}")
+    check_specs(gain_margin_db, overshoot_pct, step_rad, load_inertia, motor)
     specs = {
         "phase_margin_deg": phase_margin_deg,
         "gain_margin_db": gain_margin_db,
         "overshoot_pct": overshoot_pct,
-        "v_max": motor.max_voltage if v_max is None else float(v_max),
-        "i_max": motor.max_current if i_max is None else float(i_max),
+        "v_max": (motor.max_voltage if v_max is None
+                  else check_positive(v_max, "v_max", "V", allow_inf=True)),
+        "i_max": (motor.max_current if i_max is None
+                  else check_positive(i_max, "i_max", "A", allow_inf=True)),
         "ratio": ratio,
         "filter_fraction": filter_fraction,
     }

@@ -8,6 +8,7 @@ A dynamics function accepts a ``Robot`` (its model comes from
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass
 
@@ -17,6 +18,58 @@ import pinocchio as pin
 from rpf.errors import RobotDefinitionError
 from rpf.model import END_FRAME, build_model
 from rpf.robot import Robot
+
+
+JOINT_UNITS: dict[str, str] = {
+    "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "qddd": "rad/s^3", "tau": "N m",
+    "voltage": "V", "current": "A", "theta_m": "rad",
+}
+"""Units of the joint-array arguments, for the error messages."""
+
+
+def joint_array(x, n: int, name: str) -> np.ndarray:
+    """``x`` as a float array of shape (n,) or (N, n), checked.
+
+    Raises TypeError for complex or non-numeric input and ValueError, naming
+    ``name``, for a wrong shape or a NaN/inf element (rather than returning NaN).
+    """
+    arr = np.asarray(x)
+    if arr.dtype != np.float64:
+        if arr.dtype.kind == "c":
+            raise TypeError(f"{name} must be real, got complex values {arr!r}")
+        try:
+            arr = arr.astype(np.float64)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"{name} must be a numeric array, got {x!r}") from exc
+    if arr.ndim not in (1, 2) or arr.shape[-1] != n:
+        unit = JOINT_UNITS.get(name, "")
+        raise ValueError(
+            f"{name} must have shape ({n},) or (N, {n})"
+            f"{f' [{unit}]' if unit else ''}, got shape {arr.shape}"
+        )
+    # a non-finite element makes the sum non-finite (a cheap test on the hot path);
+    # a finite sum is conclusive, an overflowing one is checked element by element
+    total = sum(arr.tolist()) if arr.ndim == 1 else float(arr.sum())
+    if not math.isfinite(total) and not np.isfinite(arr).all():
+        idx = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
+        where = idx[0] if len(idx) == 1 else idx
+        raise ValueError(f"{name} contains NaN or inf: {name}[{where}] = {arr[idx]}")
+    return arr
+
+
+def batch_size(arrays, names) -> int | None:
+    """The common batch length N of checked joint arrays (None: all are (n,)).
+
+    (n,) arrays broadcast against (N, n) ones; two different N raise ValueError.
+    """
+    sizes = {nm: a.shape[0] for a, nm in zip(arrays, names, strict=False)
+             if a.ndim == 2}
+    if not sizes:
+        return None
+    if len(set(sizes.values())) > 1:
+        shown = ", ".join(f"{k} has {v}" for k, v in sizes.items())
+        raise ValueError(f"batch lengths differ: {shown} rows")
+    return next(iter(sizes.values()))
 
 
 @dataclass(frozen=True, eq=False)

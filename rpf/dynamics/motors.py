@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from rpf.dynamics._models import Ctx, armature_ctx, ctx_of
+from rpf.dynamics._models import Ctx, armature_ctx, batch_size, ctx_of, joint_array
 from rpf.dynamics.rigid import _batch, _Gravity, inverse_dynamics, symmetrised
 from rpf.errors import RobotDefinitionError
 from rpf.robot import Robot
@@ -87,12 +87,18 @@ def motor_coupling(robot) -> np.ndarray:
 
 def motor_from_joint(robot, q) -> np.ndarray:
     """Motor angles ``theta_m = Gamma q`` [rad] for q of shape (n,) or (N, n)."""
-    return np.asarray(q, dtype=float) @ motor_coupling(robot).T
+    gam = motor_coupling(robot)
+    return joint_array(q, gam.shape[0], "q") @ gam.T
 
 
 def joint_from_motor(robot, theta_m) -> np.ndarray:
-    """Joint angles ``q = Gamma^-1 theta_m`` [rad] (thesis Eq. 179)."""
-    return np.linalg.solve(motor_coupling(robot), np.asarray(theta_m, float).T).T
+    """Joint angles ``q = Gamma^-1 theta_m`` [rad] (thesis Eq. 179).
+
+    ``theta_m`` has shape (n,) or (N, n).
+    """
+    gam = motor_coupling(robot)
+    theta_m = joint_array(theta_m, gam.shape[0], "theta_m")
+    return np.linalg.solve(gam, theta_m.T).T
 
 
 @dataclass(frozen=True)
@@ -217,20 +223,23 @@ def forward_dynamics(
     else:
         ctx = ctx_of(robot)
         A_hat = None if ctx.model.nq == ctx.n else False
+    n = ctx.n
+    q, qd, tau = (joint_array(x, n, nm) for x, nm in ((q, "q"), (qd, "qd"),
+                                                      (tau, "tau")))
     if damping:
-        Bf = motor_terms(robot).B_friction
-        tau = np.asarray(tau, dtype=float) - np.asarray(qd, dtype=float) @ Bf.T
+        batch_size((qd, tau), ("qd", "tau"))
+        tau = tau - qd @ motor_terms(robot).B_friction.T
 
     def row(c, a, b, t):
         return _fd_row(c, a, b, t, A_hat)
 
+    names = ("q", "qd", "tau")
     if gravity is None:
-        q, qd, tau = (np.asarray(x, dtype=float) for x in (q, qd, tau))
-        if q.shape == qd.shape == tau.shape == (ctx.n,):
+        if q.shape == qd.shape == tau.shape == (n,):
             return row(ctx, q, qd, tau)
-        return _batch(ctx, row, q, qd, tau)
+        return _batch(ctx, row, q, qd, tau, names=names)
     with _Gravity(ctx.model, gravity):
-        return _batch(ctx, row, q, qd, tau)
+        return _batch(ctx, row, q, qd, tau, names=names)
 
 
 def motor_inverse_dynamics(robot, q, qd, qdd, *, gravity=None) -> np.ndarray:
@@ -240,7 +249,7 @@ def motor_inverse_dynamics(robot, q, qd, qdd, *, gravity=None) -> np.ndarray:
     ``Gamma^T K_t i`` the motor currents must produce (``B_friction``, no back-EMF).
     """
     t = motor_terms(robot)
-    tau = inverse_dynamics(robot, q, qd, qdd, gravity=gravity)
+    tau = inverse_dynamics(robot, q, qd, qdd, gravity=gravity)  # checks the inputs
     qd = np.asarray(qd, dtype=float)
     qdd = np.asarray(qdd, dtype=float)
     return tau + qdd @ t.A_hat.T + qd @ t.B_friction.T
@@ -252,8 +261,11 @@ def voltage_forward_dynamics(robot, q, qd, voltage, *, gravity=None) -> np.ndarr
     ``(A + A^) qdd = C^ V - B^ qd - B [qd qd] - C [qd^2] - G`` [rad/s^2].
     """
     t = motor_terms(robot)
-    qd = np.asarray(qd, dtype=float)
-    tau = np.asarray(voltage, dtype=float) @ t.C_hat.T - qd @ t.B_hat.T
+    n = t.gamma.shape[0]
+    q, qd, voltage = (joint_array(x, n, nm) for x, nm in (
+        (q, "q"), (qd, "qd"), (voltage, "voltage")))
+    batch_size((q, qd, voltage), ("q", "qd", "voltage"))
+    tau = voltage @ t.C_hat.T - qd @ t.B_hat.T
     return forward_dynamics(robot, q, qd, tau, armature=True, gravity=gravity)
 
 
@@ -262,16 +274,16 @@ def electromechanical_derivatives(robot, q, qd, current, voltage, *, gravity=Non
 
     Parameters
     ----------
-    q, qd : array_like, shape (n,)
+    q, qd : array_like, shape (n,) or (N, n)
         Joint state [rad], [rad/s].
-    current, voltage : array_like, shape (n,)
+    current, voltage : array_like, shape (n,) or (N, n)
         Motor currents [A] and applied voltages [V].
 
     Returns
     -------
-    qdd : ndarray, shape (n,)
+    qdd : ndarray, shape (n,) or (N, n)
         Joint accelerations [rad/s^2].
-    current_dot : ndarray, shape (n,)
+    current_dot : ndarray, shape (n,) or (N, n)
         ``di/dt = (V - R i - K_b Gamma qd) / L`` [A/s].
     """
     robot = _motor_robot(robot)
@@ -285,20 +297,24 @@ def electromechanical_derivatives(robot, q, qd, current, voltage, *, gravity=Non
             f"{robot.name}: inductance must be > 0 H for the "
             "inductive model; use voltage_forward_dynamics"
         )
-    qd = np.asarray(qd, dtype=float)
-    i = np.asarray(current, dtype=float)
-    tau = t.gamma.T @ (kt * i) - t.B_friction @ qd
+    n = robot.n
+    names = ("q", "qd", "current", "voltage")
+    q, qd, i, v = (joint_array(x, n, nm) for x, nm in zip(
+        (q, qd, current, voltage), names, strict=True))
+    batch_size((q, qd, i, v), names)
+    tau = (kt * i) @ t.gamma - qd @ t.B_friction.T
     qdd = forward_dynamics(robot, q, qd, tau, armature=True, gravity=gravity)
-    di = (np.asarray(voltage, dtype=float) - R * i - kb * (t.gamma @ qd)) / L
+    di = (v - R * i - kb * (qd @ t.gamma.T)) / L
     return qdd, di
 
 
 def motor_voltage(robot, q, qd, qdd, *, qddd=None, gravity=None):
     """Voltages and currents that produce a motion (inverse of Eq. 144).
 
-    Returns ``(voltage [V], current [A])``, shape (n,). With ``qddd`` (jerk
-    [rad/s^3]) the inductive drop ``L di/dt`` is included (Eq. 178), using the RNEA
-    derivatives for ``d tau / dt``; without it the inductance is neglected (Eq. 135).
+    Returns ``(voltage [V], current [A])``, shape (n,), or (N, n) for a batch of
+    states. With ``qddd`` (jerk [rad/s^3], one state only) the inductive drop
+    ``L di/dt`` is included (Eq. 178), using the RNEA derivatives for
+    ``d tau / dt``; without it the inductance is neglected (Eq. 135).
     """
     robot = _motor_robot(robot)
     t = motor_terms(robot)
@@ -306,15 +322,23 @@ def motor_voltage(robot, q, qd, qdd, *, qddd=None, gravity=None):
     kt, kb, R, L = _motor_arrays(
         m, "torque_constant", "back_emf", "resistance", "inductance"
     )
-    q, qd, qdd = (np.asarray(x, dtype=float) for x in (q, qd, qdd))
+    n = robot.n
+    q, qd, qdd = (joint_array(x, n, nm) for x, nm in ((q, "q"), (qd, "qd"),
+                                                      (qdd, "qdd")))
+    if qddd is not None:
+        qddd = joint_array(qddd, n, "qddd")
+        if not q.shape == qd.shape == qdd.shape == qddd.shape == (n,):
+            raise ValueError(
+                f"with qddd, q, qd, qdd and qddd must each have shape ({n},) "
+                f"(one state), got {q.shape}, {qd.shape}, {qdd.shape}, {qddd.shape}"
+            )
     tau = motor_inverse_dynamics(robot, q, qd, qdd, gravity=gravity)
     gam_t = t.gamma.T
     # joint torque = Gamma^T K_t i  ->  i = K_t^-1 Gamma^-T tau
-    current = np.linalg.solve(gam_t, tau) / kt
-    voltage = R * current + kb * (t.gamma @ qd)
+    current = np.linalg.solve(gam_t, tau.T).T / kt
+    voltage = R * current + kb * (qd @ gam_t)
     if qddd is not None:
         ctx = ctx_of(robot)
-        qddd = np.asarray(qddd, dtype=float)
         if gravity is None:
             dq, dv, dM = pin.computeRNEADerivatives(ctx.model, ctx.data, q, qd, qdd)
         else:

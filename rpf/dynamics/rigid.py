@@ -14,27 +14,34 @@ import functools
 import numpy as np
 import pinocchio as pin
 
-from rpf.dynamics._models import Ctx, Payload, ctx_of, end_frame, payload_ctx
+from rpf.dynamics._models import (
+    Ctx,
+    Payload,
+    batch_size,
+    ctx_of,
+    end_frame,
+    joint_array,
+    payload_ctx,
+)
 from rpf.model import build_model
 
 GRAVITY_M_S2: float = 9.81
 """Magnitude of the default gravity [m/s^2] (Pinocchio's default, thesis Eq. 108)."""
 
 
-def _vec(x, n: int, name: str) -> np.ndarray:
-    arr = np.asarray(x, dtype=float)
-    if arr.shape[-1:] != (n,) or arr.ndim > 2:
-        raise ValueError(f"{name} must have shape ({n},) or (N, {n}), got {arr.shape}")
-    return arr
+def _batch(ctx: Ctx, fn, *arrays, names=("q", "qd", "qdd")):
+    """Apply ``fn(ctx, *rows)`` to single vectors or to each row of (N, n) batches.
 
-
-def _batch(ctx: Ctx, fn, *arrays):
-    """Apply ``fn(ctx, *rows)`` to single vectors or to each row of (N, n) batches."""
-    names = ("q", "qd", "qdd", "tau")
-    arrs = [_vec(a, ctx.n, names[i]) for i, a in enumerate(arrays)]
-    if all(a.ndim == 1 for a in arrs):
+    The arrays are checked first (`joint_array`, named by ``names``); an empty
+    (0, n) batch gives an empty result of the right shape.
+    """
+    arrs = [joint_array(a, ctx.n, nm) for a, nm in zip(arrays, names, strict=False)]
+    N = batch_size(arrs, names)
+    if N is None:
         return fn(ctx, *arrs)
-    N = max(a.shape[0] for a in arrs if a.ndim == 2)
+    if N == 0:
+        sample = np.asarray(fn(ctx, *(ctx.zero for _ in arrs)))
+        return np.empty((0, *sample.shape))
     arrs = [np.broadcast_to(a, (N, ctx.n)) for a in arrs]
     return np.stack([fn(ctx, *rows) for rows in zip(*arrs, strict=True)])
 
@@ -105,11 +112,11 @@ def inverse_dynamics(
     """
     ctx = ctx_of(robot)
     if payload is None and gravity is None and wrench is None:
-        q = np.asarray(q, dtype=float)
-        if q.shape == (ctx.n,):  # the hot path: one state, nothing extra
-            qd, qdd = np.asarray(qd, dtype=float), np.asarray(qdd, dtype=float)
-            if qd.shape == qdd.shape == (ctx.n,):
-                return pin.rnea(ctx.model, ctx.data, q, qd, qdd).copy()
+        n = ctx.n
+        q, qd, qdd = joint_array(q, n, "q"), joint_array(qd, n, "qd"), joint_array(
+            qdd, n, "qdd")
+        if q.shape == qd.shape == qdd.shape == (n,):  # the hot path: one state
+            return pin.rnea(ctx.model, ctx.data, q, qd, qdd).copy()
         return _batch(ctx, _id_row, q, qd, qdd)
     if payload is not None:
         ctx = payload_ctx(ctx, payload)
@@ -154,8 +161,8 @@ def mass_matrix(robot, q, *, payload: Payload | None = None) -> np.ndarray:
     ctx = ctx_of(robot)
     if payload is not None:
         ctx = payload_ctx(ctx, payload)
-    q = np.asarray(q, dtype=float)
-    if q.shape == (ctx.n,):
+    q = joint_array(q, ctx.n, "q")
+    if q.ndim == 1:
         return _mass_row(ctx, q)
     return _batch(ctx, _mass_row, q)
 
@@ -172,8 +179,8 @@ def gravity_torque(
     if payload is not None:
         ctx = payload_ctx(ctx, payload)
     if gravity is None:
-        q = np.asarray(q, dtype=float)
-        if q.shape == (ctx.n,):
+        q = joint_array(q, ctx.n, "q")
+        if q.ndim == 1:
             return _grav_row(ctx, q)
         return _batch(ctx, _grav_row, q)
     with _Gravity(ctx.model, gravity):

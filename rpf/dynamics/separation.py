@@ -28,7 +28,7 @@ import functools
 import numpy as np
 import pinocchio as pin
 
-from rpf.dynamics._models import ctx_of
+from rpf.dynamics._models import ctx_of, joint_array
 from rpf.dynamics.rigid import symmetrised
 
 
@@ -59,9 +59,10 @@ def velocity_products(qd) -> np.ndarray:
     >>> velocity_products([1.0, 2.0, 3.0]).tolist()
     [2.0, 3.0, 6.0]
     """
-    qd = np.asarray(qd, dtype=float)
+    qd = np.asarray(qd)
     if qd.ndim not in (1, 2) or qd.shape[-1] < 1:
         raise ValueError(f"qd must have shape (n,) or (N, n), got {qd.shape}")
+    qd = joint_array(qd, qd.shape[-1], "qd")
     i, j = pair_indices(qd.shape[-1])
     return qd[..., i] * qd[..., j]
 
@@ -129,19 +130,29 @@ def separate(robot, q):
     (6, 15)
     """
     ctx = ctx_of(robot)
-    q = np.asarray(q, dtype=float)
-    if q.shape == (ctx.n,):
+    n = ctx.n
+    q = joint_array(q, n, "q")
+    if q.ndim == 1:
         return _separate_row(ctx, q)
-    if q.ndim != 2 or q.shape[1] != ctx.n:
-        raise ValueError(f"q must have shape ({ctx.n},) or (N, {ctx.n}), got {q.shape}")
+    if q.shape[0] == 0:
+        return (np.empty((0, n, n)), np.empty((0, n, n * (n - 1) // 2)),
+                np.empty((0, n, n)), np.empty((0, n)))
     rows = [_separate_row(ctx, row) for row in q]
     return tuple(np.stack([r[k] for r in rows]) for k in range(4))
 
 
 def torque_from_separation(A, B, C, G, qd, qdd) -> np.ndarray:
     """Evaluate thesis Eq. 98, ``A qdd + B [qd qd] + C [qd^2] + G`` [N m]."""
-    qd = np.asarray(qd, dtype=float)
-    qdd = np.asarray(qdd, dtype=float)
+    G = np.asarray(G, dtype=float)
+    n = G.shape[-1] if G.ndim else 0
+    qd = joint_array(qd, n, "qd")
+    qdd = joint_array(qdd, n, "qdd")
+    for name, M, cols in (("A", A, n), ("B", B, n * (n - 1) // 2), ("C", C, n)):
+        if np.shape(M)[-2:] != (n, cols):
+            raise ValueError(
+                f"{name} must have shape ({n}, {cols}) or (N, {n}, {cols}) for "
+                f"G of shape {G.shape}, got {np.shape(M)}"
+            )
     qq = velocity_products(qd)
     return (
         np.einsum("...ij,...j->...i", A, qdd)

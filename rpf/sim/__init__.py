@@ -10,6 +10,8 @@ rigid-body dynamics with a stiff integrator (LSODA, Radau or BDF). `table_6_2`,
 from rpf.sim.closed_loop import (
     CONTROLLERS,
     FEEDFORWARDS,
+    MAX_OUTPUT_SAMPLES,
+    METHODS,
     SimResult,
     controllers_for,
     link_inertias,
@@ -25,7 +27,8 @@ from rpf.sim.path import (
 )
 
 __all__ = [
-    "CONTROLLERS", "FEEDFORWARDS", "PathPoints", "SimResult", "TABLE_6_2_DEG",
+    "CONTROLLERS", "FEEDFORWARDS", "MAX_OUTPUT_SAMPLES", "METHODS", "PathPoints",
+    "SimResult", "TABLE_6_2_DEG",
     "Trajectory", "controllers_for", "link_inertias", "path_from_poses", "simulate",
     "spline_trajectory", "table_6_2",
 ]

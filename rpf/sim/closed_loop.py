@@ -12,6 +12,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.integrate import solve_ivp
 
+from rpf import transforms as tf
 from rpf.control import PIDesign, design_pi, design_pid, thesis_pi
 from rpf.dynamics import motor_coupling
 from rpf.model import build_model
@@ -27,8 +28,17 @@ FEEDFORWARDS: tuple[str, ...] = (
 """Voltage feed-forward choices of `simulate`."""
 CONTROLLERS: tuple[str, ...] = ("designed", "thesis", "pid")
 """Per-joint loops of `simulate`: `design_pi`, `thesis_pi`, `design_pid`."""
+METHODS: tuple[str, ...] = ("auto", "LSODA", "Radau", "BDF", "RK45", "RK23", "DOP853")
+"""Integrators `simulate` accepts (``scipy.integrate.solve_ivp`` methods)."""
 DT_OUT_S: float = 1e-3
 """Default output sample period [s]."""
+MAX_OUTPUT_SAMPLES: int = 2_000_000
+"""Most output samples `simulate` stores (duration / dt_out + 1).
+
+A sample holds about 100 floats (the solver's states and the result arrays), so
+the limit bounds the result near 1.6 GB; 2000 s at the default ``dt_out``."""
+BYTES_PER_SAMPLE: int = 800
+"""Approximate memory of one output sample [B] (for the size in the message)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,7 +133,10 @@ def link_inertias(robot: Robot, q_samples, which: str = "max") -> np.ndarray:
         raise ValueError(f"which must be 'max' or 'min', got {which!r}")
     model, _ = build_model(robot)
     data = model.createData()
-    qs = np.atleast_2d(np.asarray(q_samples, dtype=float))
+    qs = np.atleast_2d(tf.check_finite(q_samples, "q_samples"))
+    if qs.ndim != 2 or qs.shape[1] != model.nq or qs.shape[0] == 0:
+        raise ValueError(f"q_samples must have shape ({model.nq},) or (N >= 1, "
+                         f"{model.nq}) [rad], got {np.shape(q_samples)}")
     diag = [np.diag(pin.crba(model, data, q)).copy() for q in qs]
     return np.max(diag, axis=0) if which == "max" else np.min(diag, axis=0)
 
@@ -288,7 +301,8 @@ def simulate(robot: Robot, *, controller: str = "designed", designs=None,
              trajectory: Trajectory | None = None, duration: float | None = None,
              feedforward: str = "none", method: str = "auto", rtol: float = 1e-6,
              atol: float = 1e-8, v_max: float | None = None, current_limit: bool = True,
-             dt_out: float = DT_OUT_S, use_ik: bool = True) -> SimResult:
+             dt_out: float = DT_OUT_S, use_ik: bool = True,
+             progress=None) -> SimResult:
     """Simulate the arm under six voltage loops.
 
     Simulate the arm following a trajectory under six PI or PID voltage loops.
@@ -317,6 +331,11 @@ def simulate(robot: Robot, *, controller: str = "designed", designs=None,
         ``"auto"`` (default) is LSODA for PI loops and Radau when a loop has a
         derivative term: with the PID's filter pole LSODA's stiffness switching
         is erratic (22k right-hand sides for the 10 s path against 4.3k).
+    dt_out : float
+        Output sample period [s], > 0; at most `MAX_OUTPUT_SAMPLES` samples.
+    progress : callable, optional
+        Called as ``progress(t, t_end)`` [s] with the simulated time each time the
+        integrator evaluates the dynamics (``rpf simulate`` draws a bar with it).
 
     Notes
     -----
@@ -336,15 +355,21 @@ def simulate(robot: Robot, *, controller: str = "designed", designs=None,
                          f"got {feedforward!r}")
     if robot.motors is None or robot.inertials is None:
         raise ValueError(f"{robot.name}: simulation needs motors and inertials")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if duration is not None:  # before the path and the loops are built
+        check_output_times(duration, dt_out)
     source = "custom"
     if trajectory is None:
         pts = path_from_poses(robot, use_ik=use_ik)
         trajectory, source = spline_trajectory(pts.q), pts.source
     if trajectory.n != robot.n:
         raise ValueError(f"trajectory has {trajectory.n} joints, robot {robot.n}")
-    t_end = trajectory.duration if duration is None else float(duration)
-    if not t_end > dt_out:
-        raise ValueError(f"duration must exceed dt_out = {dt_out} s, got {t_end}")
+    t_end = trajectory.duration if duration is None else duration
+    t_end, dt_out = check_output_times(t_end, dt_out)
+    for value, name in ((rtol, "rtol"), (atol, "atol")):
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
     if designs is None:
         designs = controllers_for(robot, controller, trajectory.points, v_max)
         name = controller
@@ -354,13 +379,47 @@ def simulate(robot: Robot, *, controller: str = "designed", designs=None,
         method = "Radau" if any(d.kd > 0 for d in designs) else "LSODA"
     plant = _Plant(robot, designs, trajectory, feedforward, v_max, current_limit)
     t_out = np.arange(0.0, t_end + 0.5 * dt_out, dt_out)
+    fun = plant.rhs
+    if progress is not None:
+        t_stop = float(t_out[-1])
+
+        def fun(t, x):
+            progress(t, t_stop)
+            return plant.rhs(t, x)
+
     t0 = time.perf_counter()
-    sol = solve_ivp(plant.rhs, (0.0, t_out[-1]), plant.initial_state(0.0),
+    sol = solve_ivp(fun, (0.0, t_out[-1]), plant.initial_state(0.0),
                     method=method, t_eval=t_out, rtol=rtol, atol=atol)
     wall = time.perf_counter() - t0
     if not sol.success:
         raise RuntimeError(f"simulation failed at t = {sol.t[-1]:.4g} s: {sol.message}")
     return _result(plant, sol, designs, name, feedforward, method, wall, source)
+
+
+def check_output_times(duration, dt_out) -> tuple[float, float]:
+    """``(duration, dt_out)`` [s] as floats, checked before anything is allocated.
+
+    Both must be finite numbers > 0 with ``duration > dt_out``, and the output
+    ``duration / dt_out + 1`` samples at most `MAX_OUTPUT_SAMPLES`; the message
+    says how large the request would be.
+    """
+    for value, name in ((duration, "duration"), (dt_out, "dt_out")):
+        if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+            raise TypeError(f"{name} must be a number [s], got {value!r}")
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0 [s], got {value!r}")
+    t_end, dt = float(duration), float(dt_out)
+    if not t_end > dt:
+        raise ValueError(f"duration must exceed dt_out = {dt} s, got {t_end} s")
+    samples = t_end / dt + 1.0
+    if samples > MAX_OUTPUT_SAMPLES:
+        gb = samples * BYTES_PER_SAMPLE / 1e9
+        raise ValueError(
+            f"duration {t_end:g} s at dt_out {dt:g} s gives {samples:.4g} output "
+            f"samples (about {gb:.3g} GB), more than MAX_OUTPUT_SAMPLES = "
+            f"{MAX_OUTPUT_SAMPLES}; use a larger dt_out or a shorter duration"
+        )
+    return t_end, dt
 
 
 def _result(plant, sol, designs, name, feedforward, method, wall, source) -> SimResult:
