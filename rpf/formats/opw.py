@@ -108,3 +108,291 @@ def dh_from_opw(a1, a2, b, c1, c2, c3, c4, offsets=None, sign_corrections=None) 
         "joint_sign": sign,
         "tool": tool,
     }
+
+
+OPW_TOL: float = 1e-9
+"""Largest deviation [m, or unit-vector component] of the geometry from the OPW form
+(axis 1 on the base z axis, axes 2, 3 parallel and horizontal, ...) in ``to_opw``."""
+OPW_FK_TOL: float = 1e-9
+"""Largest FK difference [m / rotation entry] of ``to_opw``'s result, checked on
+random q before it is returned."""
+YAML_KEYS: tuple[str, str, str] = (
+    "opw_kinematics_geometric_parameters",
+    "opw_kinematics_joint_offsets",
+    "opw_kinematics_joint_sign_corrections",
+)
+"""Keys of the moveit_opw_kinematics_plugin parameter YAML."""
+LENGTH_KEYS: tuple[str, ...] = ("a1", "a2", "b", "c1", "c2", "c3", "c4")
+
+
+def _no_opw(robot, why: str):
+    from rpf.errors import NotRPFError
+
+    raise NotRPFError(f"{robot.name}: no OPW form: {why}")
+
+
+def _axis_lines(robot):
+    """World points, directions of positive q, and the end frame at q = 0."""
+    frames = robot.fk_frames(np.zeros(robot.n))
+    dirs = frames[:-1, :3, 2] * robot.joint_sign[:, None]
+    return frames[:, :3, 3], dirs, robot.fk(np.zeros(robot.n))
+
+
+def _pick(options, key):
+    """The option with the largest ``key`` (ties broken by order)."""
+    return max(options, key=key)
+
+
+def to_opw(robot) -> dict:
+    """OPW parameters of an RPF robot (moveit_opw_kinematics_plugin convention).
+
+    Returns ``a1, a2, b, c1, c2, c3, c4`` [m], ``offsets`` (6,) [rad] and
+    ``sign_corrections`` (6 ints), with ``theta_opw = sign * q - offset``, such that
+    ``Robot.from_opw(name, **to_opw(robot)).fk(q) @ T == robot.fk(q)`` for a
+    constant ``T`` (the tool transform the OPW form cannot hold).
+
+    Raises
+    ------
+    NotRPFError
+        Not an RPF arm, or its base frame does not put axis 1 on its z axis.
+
+    Notes
+    -----
+    The OPW zero pose (Brandstoetter et al. 2014, Fig. 1) is read off the axis lines
+    at q = 0: joint 1 about +z, joints 2, 3 about the rotated +y, joint 4 along the
+    forearm, 5 about y, 6 along the tool. Where a sign is free, the published
+    ROS-Industrial choice is made: ``a1 >= 0``, ``c2 > 0``, ``c3 >= 0``, ``c4 >= 0``
+    and ``|offset_4| <= 90 deg``.
+
+    Examples
+    --------
+    >>> from rpf import load_robot
+    >>> p = to_opw(load_robot("kuka_kr6_r700_sixx"))
+    >>> round(p["c3"], 6), p["sign_corrections"][0]
+    (0.365, -1)
+    """
+    if robot.n != 6 or not robot.is_rpf:
+        reason = getattr(robot, "rpf_reason", "") or "not an RPF arm"
+        _no_opw(robot, reason)
+    pts, u, T_end = _axis_lines(robot)
+    ez, ey = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
+    if np.linalg.norm(np.cross(u[0], ez)) > OPW_TOL or np.hypot(*pts[0][:2]) > OPW_TOL:
+        _no_opw(robot, "axis 1 is not the z axis of the base frame")
+    s = np.zeros(6)
+    s[0] = np.sign(u[0] @ ez)
+    if abs(u[1] @ ez) > OPW_TOL:
+        _no_opw(robot, "axis 2 is not horizontal")
+
+    def frame1(s2):
+        v = s2 * u[1]
+        th = float(np.arctan2(-v[0], v[1]))
+        p2 = tf.rot_z(th).T @ pts[1]
+        return th, p2[0]
+
+    s[1] = _pick((1.0, -1.0), lambda s2: (round(frame1(s2)[1], 12), s2))
+    th = np.zeros(6)
+    th[0] = frame1(s[1])[0]
+    R1T = tf.rot_z(th[0]).T
+    p = R1T @ pts.T  # (3, 7) points in the turned base
+    v = R1T @ u.T
+    a1, c1 = float(p[0, 1]), float(p[2, 1])
+    if np.linalg.norm(np.cross(v[:, 2], ey)) > OPW_TOL:
+        _no_opw(robot, "axes 2 and 3 are not parallel")
+    s[2] = np.sign(v[1, 2])
+    w23 = p[:, 2] - p[:, 1]
+    c2 = float(np.hypot(w23[0], w23[2]))
+    th[1] = np.arctan2(w23[0], w23[2])
+    if abs(v[1, 3]) > OPW_TOL:
+        _no_opw(robot, "axis 4 is not normal to axes 2 and 3")
+    centre = p[:, 4]
+
+    def forearm(s4):
+        phi = float(np.arctan2(s4 * v[0, 3], s4 * v[2, 3]))
+        w = centre - p[:, 2]
+        a2 = np.cos(phi) * w[0] - np.sin(phi) * w[2]
+        c3 = np.sin(phi) * w[0] + np.cos(phi) * w[2]
+        return phi, float(a2), float(c3)
+
+    s[3] = _pick((1.0, -1.0), lambda s4: (round(forearm(s4)[2], 12), s4))
+    phi, a2, c3 = forearm(s[3])
+    th[2] = phi - th[1]
+    b = float(centre[1])
+    R_phi = tf.rot_y(phi)
+
+    def wrist4(s5):
+        q = s5 * (R_phi.T @ v[:, 4])
+        return float(np.arctan2(-q[0], q[1])), q
+
+    s[4] = _pick((1.0, -1.0), lambda s5: (np.cos(wrist4(s5)[0]), s5))
+    th[3], q5 = wrist4(s[4])
+    if abs(q5[2]) > OPW_TOL:
+        _no_opw(robot, "axis 5 is not normal to axis 4")
+    R4 = R_phi @ tf.rot_z(th[3])
+    tip = R1T @ T_end[:3, 3] - centre
+
+    def wrist5(s6):
+        q = s6 * (R4.T @ v[:, 5])
+        th5 = float(np.arctan2(q[0], q[2]))
+        return th5, float(tip @ (R4 @ tf.rot_y(th5))[:, 2]), q
+
+    s[5] = _pick((1.0, -1.0), lambda s6: (round(wrist5(s6)[1], 12), s6))
+    th[4], c4, q6 = wrist5(s[5])
+    if abs(q6[1]) > OPW_TOL:
+        _no_opw(robot, "axis 6 is not normal to axis 5")
+    params = dict(a1=a1, a2=a2, b=b, c1=c1, c2=c2, c3=c3, c4=c4)
+    params = {k: 0.0 if abs(x) < OPW_TOL * 1e-3 else x for k, x in params.items()}
+    rem = tf.invert_pose(opw_flange_pose(params, th)) @ T_end
+    th[5] = np.arctan2(rem[1, 0], rem[0, 0])
+    offsets = np.array([_wrap_rad(-t) for t in th])
+    offsets[np.abs(offsets) < 1e-15] = 0.0
+    out = dict(params, offsets=offsets, sign_corrections=tuple(int(x) for x in s))
+    _check_fk(robot, out)
+    return out
+
+
+def _wrap_rad(x: float) -> float:
+    w = (x + np.pi) % (2.0 * np.pi) - np.pi
+    return float(np.pi if np.isclose(w, -np.pi, atol=1e-15) else w)
+
+
+def _check_fk(robot, params: dict) -> None:
+    from rpf.robot import Robot
+
+    opw = Robot.from_opw("opw check", **params)
+    rng = np.random.default_rng(0)
+    qs = rng.uniform(-np.pi, np.pi, (8, 6))
+    tool = tf.invert_pose(opw.fk(np.zeros(6))) @ robot.fk(np.zeros(6))
+    err = np.abs(opw.fk(qs) @ tool - robot.fk(qs)).max()
+    if err > OPW_FK_TOL:
+        _no_opw(robot, f"the OPW form misses the FK by {err:.3g} m")
+
+
+def _num(x: float) -> str:
+    return repr(float(np.round(x, 12)) + 0.0)
+
+
+def _angle(x: float) -> str:
+    d = float(np.rad2deg(x))
+    if abs(d - round(d, 6)) < 1e-9:
+        d = round(d, 6) + 0.0
+        return "0.0" if d == 0.0 else f"deg({d!r})"
+    return _num(x)
+
+
+def to_yaml(robot_or_params) -> str:
+    """moveit_opw_kinematics_plugin YAML of a robot (or of a `to_opw` dict).
+
+    Offsets that are whole multiples of 1e-6 deg are written ``deg(x)``, as the
+    ROS-Industrial packages publish them.
+
+    Examples
+    --------
+    >>> from rpf import load_robot
+    >>> print(to_yaml(load_robot("kuka_kr6_r700_sixx")).splitlines()[-1])
+    opw_kinematics_joint_sign_corrections: [-1, 1, 1, -1, 1, -1]
+    """
+    if isinstance(robot_or_params, dict):
+        p, name = robot_or_params, "parameters"
+    else:
+        p, name = to_opw(robot_or_params), robot_or_params.name
+    lines = [
+        f"# OPW parameters of {name}, written by rpf.opw.to_yaml",
+        "# (Brandstoetter, Angerer, Hofbaur 2014; moveit_opw_kinematics_plugin form:",
+        "#  theta_opw = sign_correction * q - joint_offset)",
+        f"{YAML_KEYS[0]}:",
+    ]
+    lines += [f"  {k}: {_num(p[k])}" for k in LENGTH_KEYS]
+    lines.append(f"{YAML_KEYS[1]}: [{', '.join(_angle(x) for x in p['offsets'])}]")
+    signs = ", ".join(str(int(s)) for s in p["sign_corrections"])
+    lines.append(f"{YAML_KEYS[2]}: [{signs}]")
+    return "\n".join(lines) + "\n"
+
+
+def _find_block(data):
+    if isinstance(data, dict):
+        if YAML_KEYS[0] in data:
+            return data
+        for value in data.values():
+            found = _find_block(value)
+            if found is not None:
+                return found
+    return None
+
+
+def _yaml_number(value, where: str) -> float:
+    import re
+
+    from rpf.errors import RobotFileError
+
+    if isinstance(value, bool):
+        raise RobotFileError(f"{where}: expected a number, got {value!r}")
+    if isinstance(value, int | float):
+        x = float(value)
+    else:
+        m = re.fullmatch(r"\s*(deg|rad)\(\s*([^()]+?)\s*\)\s*", str(value))
+        try:
+            x = float(m.group(2)) if m else float(value)
+        except (TypeError, ValueError):
+            raise RobotFileError(
+                f"{where}: expected a number or deg(x), got {value!r}"
+            ) from None
+        if m and m.group(1) == "deg":
+            x = float(np.deg2rad(x))
+    if not np.isfinite(x):
+        raise RobotFileError(f"{where}: expected a finite number, got {value!r}")
+    return x
+
+
+def from_yaml(text_or_path) -> dict:
+    """Read a moveit_opw_kinematics_plugin YAML (text or path), ``deg(x)`` included.
+
+    Returns the keyword arguments of ``Robot.from_opw`` (SI): ``a1 .. c4`` [m],
+    ``offsets`` [rad] and ``sign_corrections``.
+
+    Examples
+    --------
+    >>> p = from_yaml("opw_kinematics_geometric_parameters: {a1: 0.1, a2: 0, b: 0, "
+    ...               "c1: 0.4, c2: 0.3, c3: 0.3, c4: 0.08}\\n"
+    ...               "opw_kinematics_joint_offsets: [0, deg(-90), 0, 0, 0, 0]\\n")
+    >>> round(p["offsets"][1], 6), p["sign_corrections"]
+    (-1.570796, (1, 1, 1, 1, 1, 1))
+    """
+    from pathlib import Path
+
+    import yaml
+
+    from rpf.errors import RobotFileError
+
+    text, where = str(text_or_path), "OPW YAML text"
+    if isinstance(text_or_path, Path) or ("\n" not in text and ":" not in text):
+        path = Path(text_or_path)
+        if not path.is_file():
+            raise RobotFileError(f"{path}: no such OPW YAML file")
+        text, where = path.read_text(encoding="utf-8"), str(path)
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise RobotFileError(f"{where}: not valid YAML: {exc}") from exc
+    block = _find_block(data)
+    if block is None:
+        raise RobotFileError(f"{where}: no key {YAML_KEYS[0]!r}")
+    geo = block[YAML_KEYS[0]]
+    if not isinstance(geo, dict):
+        raise RobotFileError(f"{where}: {YAML_KEYS[0]} must be a mapping of a1 .. c4")
+    out = {}
+    for k in LENGTH_KEYS:
+        if k not in geo:
+            raise RobotFileError(f"{where}: {YAML_KEYS[0]} has no key {k!r}")
+        out[k] = _yaml_number(geo[k], f"{where}: {YAML_KEYS[0]}.{k}")
+    for key, default in ((YAML_KEYS[1], [0.0] * 6), (YAML_KEYS[2], [1] * 6)):
+        values = block.get(key, default)
+        if not isinstance(values, list) or len(values) != 6:
+            raise RobotFileError(f"{where}: {key} must be a list of 6, got {values!r}")
+        conv = [_yaml_number(x, f"{where}: {key}[{i}]") for i, x in enumerate(values)]
+        if key == YAML_KEYS[1]:
+            out["offsets"] = np.array(conv)
+        else:
+            if any(x not in (-1.0, 1.0) for x in conv):
+                raise RobotFileError(f"{where}: {key} must be -1 or 1, got {values}")
+            out["sign_corrections"] = tuple(int(x) for x in conv)
+    return out

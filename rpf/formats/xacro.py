@@ -39,7 +39,7 @@ def _candidates(file: Path, package_paths) -> list[Path]:
     """Folders that may hold a package, in search order."""
     out: list[Path] = []
     for root in package_paths:
-        root = Path(root)
+        root = Path(root).resolve()
         level = [root]
         for _ in range(MAX_DEPTH + 1):
             out += level
