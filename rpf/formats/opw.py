@@ -146,7 +146,7 @@ def _pick(options, key):
 def to_opw(robot) -> dict:
     """OPW parameters of an RPF robot (moveit_opw_kinematics_plugin convention).
 
-    Returns ``a1, a2, b, c1, c2, c3, c4`` [m], ``offsets`` (6,) [rad] and
+    Returns ``a1, a2, b, c1, c2, c3, c4`` [m], ``offsets`` (6 floats) [rad] and
     ``sign_corrections`` (6 ints), with ``theta_opw = sign * q - offset``, such that
     ``Robot.from_opw(name, **to_opw(robot)).fk(q) @ T == robot.fk(q)`` for a
     constant ``T`` (the tool transform the OPW form cannot hold).
@@ -245,7 +245,11 @@ def to_opw(robot) -> dict:
     th[5] = np.arctan2(rem[1, 0], rem[0, 0])
     offsets = np.array([_wrap_rad(-t) for t in th])
     offsets[np.abs(offsets) < 1e-15] = 0.0
-    out = dict(params, offsets=offsets, sign_corrections=tuple(int(x) for x in s))
+    out = dict(
+        params,
+        offsets=tuple(float(x) for x in offsets),
+        sign_corrections=tuple(int(x) for x in s),
+    )
     _check_fk(robot, out)
     return out
 
@@ -390,7 +394,7 @@ def from_yaml(text_or_path) -> dict:
             raise RobotFileError(f"{where}: {key} must be a list of 6, got {values!r}")
         conv = [_yaml_number(x, f"{where}: {key}[{i}]") for i, x in enumerate(values)]
         if key == YAML_KEYS[1]:
-            out["offsets"] = np.array(conv)
+            out["offsets"] = tuple(conv)
         else:
             if any(x not in (-1.0, 1.0) for x in conv):
                 raise RobotFileError(f"{where}: {key} must be -1 or 1, got {values}")
