@@ -262,3 +262,28 @@ def test_cli_reach_bad_grid(tmp_path, capsys):
                  "--grid", "0:1"])
     assert code != 0
     assert "--grid" in capsys.readouterr().err
+
+
+def test_measures_off_gives_nan_columns_and_same_reach(rng):
+    robot = rpf.load_robot("abb_irb1400")
+    targets = robot.fk(_in_limit_q(robot, rng, 30))
+    on = reach.study(["abb_irb1400"], targets)
+    off = reach.study(["abb_irb1400"], targets, measures=False)
+    assert np.isnan(off.table.min_sigma_min[0])
+    assert np.isnan(off.table.mean_manipulability[0])
+    assert on.table.min_sigma_min[0] > 0
+    np.testing.assert_array_equal(on.solutions("abb_irb1400", 0),
+                                  off.solutions("abb_irb1400", 0))
+
+
+def test_measures_equal_pinocchio_jacobian(rng):
+    robot = rpf.load_robot("puma560")
+    targets = robot.fk(_in_limit_q(robot, rng, 20))
+    res = reach.study(["puma560"], targets)
+    Q = res.solutions("puma560", 0)
+    J = np.stack([rpf.jacobian.jacobian(robot, q, frame="local", link="flange")
+                  for q in Q])
+    sv = np.linalg.svd(J, compute_uv=False)
+    assert res.table.min_sigma_min[0] == pytest.approx(sv[:, -1].min(), rel=1e-9)
+    assert res.table.mean_manipulability[0] == pytest.approx(
+        np.abs(np.linalg.det(J)).mean(), rel=1e-9)

@@ -173,6 +173,7 @@ def evaluate(
     *,
     path: bool = False,
     keep_solutions: bool = True,
+    measures: bool = True,
     speed_m_s: float = 0.25,
     angular_speed_rad_s: float = 1.0,
 ) -> TaskResult:
@@ -189,6 +190,9 @@ def evaluate(
     path : bool
         Treat the targets as one path: branches chosen with the fewest switches,
         and, for robots with inertials, the peak joint torques at the given speeds.
+    measures : bool
+        Compute the Jacobian measures of the chosen solutions (about half of the
+        cost of a task); NaN when off.
 
     Returns
     -------
@@ -218,8 +222,11 @@ def evaluate(
     chosen_margin = np.take_along_axis(margin, np.maximum(branch, 0)[..., None],
                                        axis=2)[..., 0]
     chosen_margin = np.where(reached, chosen_margin, np.nan)
-    w, s = _measures(robot, q.reshape(P * N, n))
-    w, s = w.reshape(P, N), s.reshape(P, N)
+    if measures:
+        w, s = _measures(robot, q.reshape(P * N, n))
+        w, s = w.reshape(P, N), s.reshape(P, N)
+    else:
+        w = s = np.full((P, N), np.nan)
 
     def red(fn, x, empty):
         return np.where(reached.any(axis=1), fn(np.where(reached, x, empty), axis=1),
@@ -236,9 +243,9 @@ def evaluate(
         count=reached.sum(axis=1),
         margin_min=red(np.min, chosen_margin, np.inf),
         margin_sum=red(np.sum, chosen_margin, 0.0),
-        manip_min=red(np.min, w, np.inf),
-        manip_sum=red(np.sum, w, 0.0),
-        smin_min=red(np.min, s, np.inf),
+        manip_min=red(np.min, w, np.inf) if measures else np.full(P, np.inf),
+        manip_sum=red(np.sum, w, 0.0) if measures else np.full(P, np.nan),
+        smin_min=red(np.min, s, np.inf) if measures else np.full(P, np.inf),
         switches=switches,
         peak_torque=peak,
         q=q if keep_solutions else None,

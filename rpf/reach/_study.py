@@ -206,7 +206,8 @@ def _run(tasks, entries, targets, placements, kw, client, progress):
 
 
 def study(robots, targets, placements=None, *, client=None, path: bool = False,
-          tool=None, keep_solutions: bool = True, speed_m_s: float = 0.25,
+          tool=None, keep_solutions: bool = True, measures: bool = True,
+          speed_m_s: float = 0.25,
           angular_speed_rad_s: float = 1.0, progress: bool = False,
           timeout_s: float = SCHEDULER_TIMEOUT_S) -> ReachStudy:
     """Which robot, placed where, reaches every target within its joint limits.
@@ -231,6 +232,9 @@ def study(robots, targets, placements=None, *, client=None, path: bool = False,
     keep_solutions : bool
         Keep the chosen joint values per target (``solutions``); turn off for
         studies too large to hold them.
+    measures : bool
+        Compute manipulability and smallest singular value of the chosen solutions
+        (about half of the work; the columns are NaN when off).
     progress : bool
         Show a progress bar of the tasks on stderr.
     timeout_s : float
@@ -270,7 +274,8 @@ def study(robots, targets, placements=None, *, client=None, path: bool = False,
     end_targets = targets
     if tool is not None:
         end_targets = targets @ tf.invert_pose(tf.check_pose(tool, "tool"))
-    kw = dict(path=path, keep_solutions=keep_solutions, speed_m_s=float(speed_m_s),
+    kw = dict(path=path, keep_solutions=keep_solutions, measures=measures,
+              speed_m_s=float(speed_m_s),
               angular_speed_rad_s=float(angular_speed_rad_s))
     tasks = list(_tasks(entries, end_targets, placements, path))
     client, own = _connect(client, timeout_s)
