@@ -92,7 +92,7 @@ class Studio:
             gui.add_button("Open file").on_click(lambda _e: self._open(self.file.value))
             self.info = gui.add_markdown("")
         with self.tab["Define"]:
-            self.define_msg = gui.add_markdown("")
+            self.define_msg = gui.add_markdown("", order=-200)
             self.save_path = gui.add_text("Save robot file to", "")
             gui.add_button("Save").on_click(lambda _e: self._save())
         with self.tab["Move"]:

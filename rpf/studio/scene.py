@@ -113,9 +113,9 @@ class Scene:
                 mesh.color = color
             lab = self.ghost_labels[i]
             lab.text = b.label if b.status == "valid" else f"{b.label} ({b.status})"
-            # label at the wrist centre (frame 5), spread a little so they can be read
-            p = robot.fk_frames(b.q)[5][:3, 3]
-            lab.position = p + np.array([0.0, 0.0, 0.03 * i])
+            # label at the elbow (D-H frame 3), the W twins one line apart
+            p = robot.fk_frames(b.q)[3][:3, 3]
+            lab.position = p + np.array([0.0, 0.0, 0.05 * (b.config[2] < 0)])
 
     def show_target(self, T, visible: bool = True) -> None:
         """Place the target gizmo at pose T [m]."""

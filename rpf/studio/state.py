@@ -41,6 +41,16 @@ NEAR_SINGULAR_DISTANCE_M: float = 0.02
 """Warn when the wrist centre is this close to the joint-1 axis (|C_i|, metres): a
 few centimetres of an industrial arm's reach."""
 
+ENVELOPE_STEP_DEG: float = 2.0
+"""q2, q3 sampling step of the envelope drawn in the Workspace panel [deg]."""
+
+ENVELOPE_DELTA_M: float = 0.02
+"""FBP offset and grid spacing of the drawn envelope [m]: 2 cm is finer than the view
+resolves, and keeps the mesh small enough to send to the browser at once."""
+
+ENVELOPE_THETA_STEP_DEG: float = 8.0
+"""Angular step of the drawn 1-2-3 envelope mesh about joint 1 [deg]."""
+
 DH_FIELDS: tuple[str, ...] = ("a_mm", "d_mm", "alpha_deg", "offset_deg", "sign")
 """Editable columns of a D-H row (units in the names)."""
 
@@ -333,21 +343,26 @@ class StudioState(PathMixin):
         return True
 
     # --- workspace --------------------------------------------------------------------
-    def workspace(self, **kw):
-        """`rpf.workspace.envelope_123` of the wrist centre (cached per robot)."""
+    def workspace(self):
+        """`rpf.workspace.envelope_123` of the wrist centre (cached per robot).
+
+        Sampled with `ENVELOPE_STEP_DEG`, `ENVELOPE_DELTA_M`, `ENVELOPE_THETA_STEP_DEG`.
+        """
         if self._swept is None:
             from rpf import workspace
 
             self.robot.check_rpf()
-            self._swept = workspace.envelope_123(self.robot, **kw)
+            self._swept = workspace.envelope_123(
+                self.robot, step_deg=ENVELOPE_STEP_DEG, delta=ENVELOPE_DELTA_M,
+                theta_step_deg=ENVELOPE_THETA_STEP_DEG)
         return self._swept
 
-    def section_23(self, **kw) -> list[np.ndarray]:
+    def section_23(self) -> list[np.ndarray]:
         """The 2-3 section [m, world] at the joint-1 angle closest to the current one.
 
         The boundary loops of the swept envelope's ``sheets`` at that theta1.
         """
-        sw = self.workspace(**kw)
+        sw = self.workspace()
         theta1 = self.robot.theta(self.q_full)[0]
         k = int(np.argmin(np.abs(tf.wrap_to_pi(sw.thetas - theta1))))
         return [s[k] for s in sw.sheets]
