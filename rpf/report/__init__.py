@@ -50,7 +50,7 @@ class ReportSectionError(RuntimeError):
 
 @dataclass(frozen=True)
 class Erratum:
-    """One error found in a seed document."""
+    """One error found in the thesis or the paper."""
 
     where: str  # e.g. "thesis Appendix A, J11"
     printed: str  # what the seed says
@@ -165,7 +165,7 @@ def _errata_markdown(errata: list[tuple[str, Erratum]]) -> str:
     if not errata:
         return "No errata were recorded.\n"
     rows = [[sec, e.where, e.kind, e.printed, e.correct] for sec, e in errata]
-    headers = ["section", "where", "kind", "printed in the seed", "correct (rpf)"]
+    headers = ["section", "where", "kind", "printed in the source", "correct (rpf)"]
     return md_table(headers, rows)
 
 
@@ -274,7 +274,7 @@ def reproduce(
             f"## {sec.title}\n\n{sec.markdown}\n\n*(section computed in {dt:.1f} s)*\n"
         )
         errata += [(sec.title, e) for e in sec.errata]
-    parts.append("## Errata of the seeds\n\n" + _errata_markdown(errata))
+    parts.append("## Errata of the thesis and the paper\n\n" + _errata_markdown(errata))
     text = protect_markdown("\n".join(parts))
     md_path = out / "report.md"
     md_path.write_text(text, encoding="utf-8")
