@@ -1,0 +1,123 @@
+"""rpf's URDF as written, in MuJoCo, PyBullet, the Robotics Toolbox, ikpy, check_urdf.
+
+Every library robot loads in each client; FK of tool0, flange and every D-H frame
+equals rpf's to FK_TOL; for robots with consistent inertials the mass matrix and the
+inverse dynamics (gravity -9.81 z) equal rpf's Pinocchio model to DYN_REL_TOL; the
+3-motor arm's torques, carried by MuJoCo's mimic constraints, equal rpf's; no
+self-contact at q = 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rpf
+from rpf.report.sections import _interop_checks as checks
+
+NAMES = rpf.list_robots()
+DYNAMIC = [n for n in NAMES if checks.has_dynamics(rpf.load_robot(n))]
+COUPLED = [n for n in NAMES if rpf.load_robot(n).coupling is not None]
+
+
+@pytest.fixture(scope="module")
+def urdf_dir(tmp_path_factory):
+    return tmp_path_factory.mktemp("urdf")
+
+
+@pytest.fixture(scope="module")
+def bullet():
+    """One PyBullet client in DIRECT mode for the whole module."""
+    p = pytest.importorskip("pybullet", reason="PyBullet is in the interop extra")
+    client = p.connect(p.DIRECT)
+    yield client
+    p.disconnect(physicsClientId=client)
+
+
+def _check_dynamics(res, name):
+    if name in DYNAMIC:
+        assert res.mass_matrix < checks.DYN_REL_TOL
+        assert res.torque < checks.DYN_REL_TOL
+    else:
+        assert np.isnan(res.mass_matrix) or rpf.load_robot(name).inertials is not None
+
+
+def test_dynamic_robots_are_the_consistent_ones():
+    """The dynamics acceptance covers every robot with consistent inertials."""
+    assert DYNAMIC == ["planar_redundant_conventional", "planar_redundant_proposed",
+                       "puma560_thesis"]
+    assert COUPLED == ["planar_redundant_proposed"]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_mujoco_loads_urdf_fk_dynamics_no_contact(name):
+    pytest.importorskip("mujoco", reason="MuJoCo is in the interop extra")
+    res = checks.mujoco_urdf(rpf.load_robot(name))
+    assert res.fk < checks.FK_TOL
+    assert res.contacts == 0
+    _check_dynamics(res, name)
+
+
+@pytest.mark.parametrize("name", COUPLED)
+def test_mujoco_mimic_constraints_project_torques_like_rpf(name):
+    """tau + J^T lambda (J from MuJoCo's <mimic> equality rows) left on the three
+    driving joints equals rpf's mimic-model inverse dynamics."""
+    pytest.importorskip("mujoco", reason="MuJoCo is in the interop extra")
+    res = checks.mujoco_urdf(rpf.load_robot(name))
+    assert res.motor_torque < checks.DYN_REL_TOL
+
+
+def test_mujoco_balances_inconsistent_puma560():
+    """The Armstrong PUMA 560's link 3 breaks the triangle inequality: MuJoCo loads
+    it only by balancing it, which changes M by more than 1e-3 (so it is excluded)."""
+    pytest.importorskip("mujoco", reason="MuJoCo is in the interop extra")
+    res = checks.mujoco_urdf(rpf.load_robot("puma560"))
+    assert res.mass_matrix > 1e-3
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_pybullet_loads_urdf_fk_dynamics_no_contact(name, bullet, urdf_dir):
+    res = checks.pybullet_urdf(rpf.load_robot(name), bullet, urdf_dir)
+    assert res.fk < checks.FK_TOL
+    assert res.contacts == 0
+    _check_dynamics(res, name)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_rtb_loads_urdf_fk_rne(name, urdf_dir):
+    pytest.importorskip("roboticstoolbox", reason="the Robotics Toolbox is in the "
+                        "interop extra")
+    res = checks.rtb_urdf(rpf.load_robot(name), urdf_dir)
+    assert res.fk < checks.FK_TOL
+    _check_dynamics(res, name)
+
+
+def test_rtb_rne_agrees_even_on_inconsistent_puma560(urdf_dir):
+    """RTB does not test the triangle inequality: the Armstrong PUMA agrees too."""
+    pytest.importorskip("roboticstoolbox", reason="the Robotics Toolbox is in the "
+                        "interop extra")
+    res = checks.rtb_urdf(rpf.load_robot("puma560"), urdf_dir)
+    assert res.torque < checks.DYN_REL_TOL and res.mass_matrix < checks.DYN_REL_TOL
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_ikpy_loads_urdf_fk(name, urdf_dir):
+    pytest.importorskip("ikpy", reason="ikpy is in the interop extra")
+    res = checks.ikpy_urdf(rpf.load_robot(name), urdf_dir)
+    assert res.fk < checks.FK_TOL
+
+
+@pytest.mark.skipif(checks.check_urdf_tool() is None,
+                    reason="check_urdf missing (Debian package liburdfdom-tools)")
+@pytest.mark.parametrize("name", NAMES)
+def test_check_urdf_accepts(name, urdf_dir):
+    res = checks.check_urdf(rpf.load_robot(name), urdf_dir)
+    assert res.loads, res.note
+
+
+def test_urdf_file_name_changes_with_content(urdf_dir):
+    """PyBullet caches by path: a different text must land in a different file."""
+    a = checks.urdf_file(rpf.load_robot("puma560"), urdf_dir)
+    b = checks.urdf_file(rpf.load_robot("puma560_thesis"), urdf_dir)
+    assert a != b
+    assert a == checks.urdf_file(rpf.load_robot("puma560"), urdf_dir)
