@@ -252,3 +252,50 @@ def test_link_inertias_rejects_bad_samples_gh10(sim_robot):
         link_inertias(sim_robot, _with(np.nan))
     with pytest.raises(ValueError, match="q_samples must have shape"):
         link_inertias(sim_robot, np.zeros((0, 6)))
+
+
+# --- class 8: workspace and planar-arm sample counts ------------------------------
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"step_deg": 1e-4}, r"step_deg = 0.0001 deg gives .* joint samples \(about "
+                             r"[0-9.e+]+ GB of memory\), more than the maximum"),
+        ({"delta": 1e-6}, "occupancy grid of .* cells .*MAX_GRID_CELLS"),
+        ({"step_deg": 0.0}, r"step_deg must be a finite number > 0 \[deg\]"),
+        ({"step_deg": np.nan}, "step_deg must be a finite number > 0"),
+        ({"delta": -1.0}, r"delta must be a finite number > 0 \[m\]"),
+    ],
+)
+def test_envelope_sizes_checked_before_allocating_gh10(kwargs, match):
+    from rpf import workspace as ws
+
+    with pytest.raises(ValueError, match=match):
+        ws.envelope_23(rpf.load_robot("abb_irb1400"), **kwargs)
+
+
+def test_envelope_step_type_checked_gh10():
+    from rpf import workspace as ws
+
+    with pytest.raises(TypeError, match="step_deg must be a number"):
+        ws.envelope_23(rpf.load_robot("abb_irb1400"), step_deg="0.5")
+
+
+def test_validate_and_revolve_sizes_checked_gh10():
+    from rpf import workspace as ws
+
+    robot = rpf.load_robot("abb_irb1400")
+    env = ws.envelope_23(robot, step_deg=5.0, delta=0.05)
+    with pytest.raises(ValueError, match="step_fine_deg = 0.001 deg .*MAX_JOINT"):
+        ws.validate_envelope(env, 1e-3)
+    with pytest.raises(ValueError, match="MAX_THETA_STEPS"):
+        ws.envelope_123(robot, env, theta_step_deg=1e-4)
+
+
+@pytest.mark.parametrize("bad", [1e9, 2.5, 1, True, np.nan])
+def test_planar_trajectory_sample_count_checked_gh10(bad):
+    from rpf.redundant.trajectory import case1
+
+    with pytest.raises(ValueError, match="n_samples must be an integer in 2.."):
+        case1(bad)

@@ -77,6 +77,34 @@ _REQUIRED_MOTOR = (
 )
 
 
+MAX_LENGTH_M: float = 1e3
+"""Largest |length| [m] a robot file may hold (D-H a, d, OPW, base/tool, com).
+
+No arm is a kilometre long; beyond this the numbers are typos or unit slips, and
+magnitudes like 1e300 m overflow the IK's squared distances (the pose then looks
+unreachable)."""
+MAX_ANGLE_RAD: float = 2.0 * np.pi * 100.0
+"""Largest |angle| [rad] (100 turns) for D-H twists, offsets and joint limits."""
+MAX_SHOWN_CHARS: int = 80
+"""Longest name or path quoted in full by the error messages."""
+
+
+def shown(text) -> str:
+    """``text`` for an error message: repr, cut to `MAX_SHOWN_CHARS`."""
+    text = str(text)
+    if len(text) <= MAX_SHOWN_CHARS:
+        return repr(text)
+    return repr(text[:MAX_SHOWN_CHARS]) + f"... ({len(text)} characters)"
+
+
+def shown_path(path) -> str:
+    """``path`` for an error message, cut to `MAX_SHOWN_CHARS`."""
+    text = str(path)
+    if len(text) <= MAX_SHOWN_CHARS:
+        return text
+    return text[:MAX_SHOWN_CHARS] + f"... ({len(text)} characters)"
+
+
 def _to_si(value, factor):
     if isinstance(factor, tuple):
         return value * factor[0] / factor[1]
@@ -87,9 +115,11 @@ class _Reader:
     """Reads one table of a robot file with unit-suffixed keys."""
 
     def __init__(self, path: str, where: str, table: dict):
-        self.path, self.where, self.table = path, where, dict(table)
+        self.path, self.where = path, where
         if not isinstance(table, dict):
-            self.fail("", f"a table, got {type(table).__name__}")
+            self.table = {}
+            self.fail("", f"a table, got {type(table).__name__} {table!r}")
+        self.table = dict(table)
 
     def fail(self, key: str, expected: str):
         at = f"key {key!r} in {self.where}" if key else self.where
@@ -128,7 +158,19 @@ class _Reader:
                 self.fail(forms, f"this key to be present ({self._form(shape)})")
             return default
         key, factor = found[0]
-        return _to_si(self.number(key, shape), factor)
+        value = _to_si(self.number(key, shape), factor)
+        if units is _LENGTH:
+            self.bounded(key, value, factor, MAX_LENGTH_M, "m", "MAX_LENGTH_M")
+        elif units is _ANGLE:
+            self.bounded(key, value, factor, MAX_ANGLE_RAD, "rad", "MAX_ANGLE_RAD")
+        return value
+
+    def bounded(self, key, value, factor, bound: float, unit: str, name: str):
+        if not np.all(np.abs(value) <= bound):
+            in_key = _to_si(1.0, factor)
+            suffix = key.rsplit("_", 1)[-1]
+            self.fail(key, f"values within +-{bound / in_key:.6g} {suffix} ({name} = "
+                           f"{bound:.6g} {unit}), got {self.table[key]!r}")
 
     def number(self, key: str, shape=()):
         value = self.table[key]
@@ -190,9 +232,14 @@ def _matrix(path, where, table, shape0) -> np.ndarray:
     r.check_keys({}, {"matrix"})
     if "matrix" not in r.table:
         r.fail("matrix", "this key to be present (list of rows)")
-    m = np.asarray(r.table["matrix"], dtype=float)
-    if m.ndim != 2 or m.shape[0] != shape0:
-        r.fail("matrix", f"{shape0} rows of equal length, got shape {m.shape}")
+    value = r.table["matrix"]
+    try:
+        m = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        r.fail("matrix", f"{shape0} rows of equal length of numbers, got {value!r}")
+    if m.ndim != 2 or m.shape[0] != shape0 or not np.isfinite(m).all():
+        r.fail("matrix", f"{shape0} rows of equal length of finite numbers, got "
+                         f"shape {m.shape}")
     return m
 
 
@@ -211,6 +258,10 @@ def robot_from_dict(data: dict, path: str = "<dict>") -> Robot:
     joints = data.get("joint")
     if not isinstance(joints, list) or not joints:
         top.fail("joint", "one or more [[joint]] tables")
+    for key in ("base", "tool", "configurations", "coupling", "motor_coupling",
+                "opw"):
+        if key in data and not isinstance(data[key], dict):
+            top.fail(key, f"a [{key}] table, got {data[key]!r}")
     n = len(joints)
     has_opw = "opw" in data
     cols = {
@@ -324,13 +375,23 @@ def robot_from_dict(data: dict, path: str = "<dict>") -> Robot:
 
 
 def load_file(path) -> Robot:
-    """Load one robot file (TOML)."""
+    """Load one robot file (TOML).
+
+    Raises RobotFileError (naming the file) when it cannot be read, is not valid
+    TOML or not UTF-8, or holds a malformed robot.
+    """
     path = Path(path)
     try:
         with path.open("rb") as fh:
             data = tomllib.load(fh)
     except tomllib.TOMLDecodeError as exc:
-        raise RobotFileError(f"{path}: not valid TOML: {exc}") from exc
+        raise RobotFileError(f"{shown_path(path)}: not valid TOML: {exc}") from exc
+    except UnicodeDecodeError as exc:
+        raise RobotFileError(f"{shown_path(path)}: not UTF-8 text: {exc}") from exc
+    except OSError as exc:
+        raise RobotFileError(
+            f"{shown_path(path)}: cannot read the robot file: {exc.strerror or exc}"
+        ) from exc
     return robot_from_dict(data, str(path))
 
 
@@ -342,10 +403,14 @@ def list_robots() -> list[str]:
 def robot_path(name: str) -> Path:
     """Path of a library robot file; raises UnknownRobotError with close names."""
     path = data_dir("robots") / f"{name}.toml"
-    if not path.is_file():
+    try:  # a name too long for the file system is an unknown name, not an OSError
+        exists = "\0" not in name and path.is_file()
+    except (OSError, ValueError):
+        exists = False
+    if not exists:
         close = difflib.get_close_matches(name, list_robots(), n=5, cutoff=0.4)
         hint = f"; did you mean {', '.join(close)}?" if close else ""
-        raise UnknownRobotError(f"no robot named {name!r} in the library{hint}")
+        raise UnknownRobotError(f"no robot named {shown(name)} in the library{hint}")
     return path
 
 
@@ -359,7 +424,13 @@ def load_robot(name_or_path) -> Robot:
     """
     p = Path(str(name_or_path))
     if p.suffix == ".toml" or p.parent != Path("."):
-        if not p.is_file():
-            raise UnknownRobotError(f"robot file {p} does not exist")
+        try:
+            exists = p.exists()
+        except (OSError, ValueError) as exc:
+            raise UnknownRobotError(
+                f"robot file {shown_path(p)} cannot be opened: "
+                f"{getattr(exc, 'strerror', None) or exc}") from exc
+        if not exists:
+            raise UnknownRobotError(f"robot file {shown_path(p)} does not exist")
         return load_file(p)
     return load_file(robot_path(str(name_or_path)))

@@ -1,25 +1,56 @@
 """Writing robot files: ``dumps`` and ``save`` (layer 1), the inverse of ``toml_read``.
 
 A saved file is in D-H form, lengths in mm and angles in degrees, and loads back with
-``rpf.formats.toml_read.load_file`` to the same robot (up to the round-off of mm and degrees).
+``rpf.formats.toml_read.load_file`` to the same robot (up to the round-off of mm and
+degrees).
 """
 
 from __future__ import annotations
 
+import re
+import tomllib
 from pathlib import Path
 
 import numpy as np
 
 from rpf import transforms as tf
+from rpf.errors import RobotDefinitionError
+from rpf.formats.toml_read import MOTOR_KEYS, robot_from_dict, shown
 from rpf.robot import Robot
-from rpf.formats.toml_read import MOTOR_KEYS
 
 
-def _fmt(x) -> str:
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\t": "\\t", "\n": "\\n",
+            "\f": "\\f", "\r": "\\r"}
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+
+
+def _string(x: str, what: str = "a string") -> str:
+    """A TOML basic string: quotes, backslashes and every control character escaped."""
+    out = []
+    for ch in x:
+        code = ord(ch)
+        if ch in _ESCAPES:
+            out.append(_ESCAPES[ch])
+        elif code < 0x20 or code == 0x7F:
+            out.append(f"\\u{code:04X}")
+        elif 0xD800 <= code <= 0xDFFF:
+            raise RobotDefinitionError(
+                f"{what} {shown(x)} holds a lone surrogate (U+{code:04X}), which "
+                "no TOML (UTF-8) file can store"
+            )
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def _key(k: str) -> str:
+    """A TOML key: bare when it can be, else quoted (``"my pose_deg"``)."""
+    return k if _BARE_KEY.fullmatch(k) else _string(k, "the key")
+
+
+def _fmt(x, what: str = "a string") -> str:
     if isinstance(x, str):
-        return (
-            '"' + x.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-        )
+        return _string(x, what)
     if isinstance(x, bool):
         return "true" if x else "false"
     arr = np.asarray(x, dtype=float)
@@ -30,14 +61,33 @@ def _fmt(x) -> str:
 
 
 def dumps(robot: Robot) -> str:
-    """Robot file text (TOML, D-H form in mm and degrees) for ``robot``."""
+    """Robot file text (TOML, D-H form in mm and degrees) for ``robot``.
+
+    The text is parsed back with the loader before it is returned, so a robot
+    that no robot file can hold (an empty name or source, a lone surrogate in a
+    string, lengths beyond ``MAX_LENGTH_M``) raises RobotDefinitionError naming
+    the reason instead of giving a file that ``load_robot`` rejects.
+    """
+    if not isinstance(robot, Robot):
+        raise TypeError(f"dumps needs an rpf.Robot, got {type(robot).__name__}")
+    text = _text(robot)
+    try:
+        robot_from_dict(tomllib.loads(text), "<saved robot>")
+    except (tomllib.TOMLDecodeError, ValueError) as exc:
+        raise RobotDefinitionError(
+            f"robot {shown(robot.name)} cannot be written as a robot file: {exc}"
+        ) from exc
+    return text
+
+
+def _text(robot: Robot) -> str:
     deg = np.rad2deg
     lines = [
-        f"name = {_fmt(robot.name)}",
-        f"brand = {_fmt(robot.brand)}",
-        f"source = {_fmt(robot.source)}",
+        f"name = {_fmt(robot.name, 'the name')}",
+        f"brand = {_fmt(robot.brand, 'the brand')}",
+        f"source = {_fmt(robot.source, 'the source')}",
         f"verified = {_fmt(robot.verified)}",
-        f"notes = {_fmt(robot.notes)}",
+        f"notes = {_fmt(robot.notes, 'the notes')}",
         "",
     ]
     for key in ("base", "tool"):
@@ -58,7 +108,12 @@ def dumps(robot: Robot) -> str:
             lines += [f"[{name}]", f"matrix = [{rows}]", ""]
     if robot.configurations:
         lines.append("[configurations]")
-        lines += [f"{k}_deg = {_fmt(deg(v))}" for k, v in robot.configurations.items()]
+        for k, v in robot.configurations.items():
+            if not isinstance(k, str) or not k:
+                raise RobotDefinitionError(
+                    f"configuration names must be non-empty strings, got {k!r}"
+                )
+            lines.append(f"{_key(k + '_deg')} = {_fmt(deg(v))}")
         lines.append("")
     for i in range(robot.n):
         lines += [
@@ -107,7 +162,12 @@ def dumps(robot: Robot) -> str:
 
 
 def save(robot: Robot, path) -> Path:
-    """Write ``robot`` to a TOML robot file; ``load_file`` reads it back."""
+    """Write ``robot`` to a TOML robot file; ``load_file`` reads it back.
+
+    The text is checked (see `dumps`) before the file is opened; ``path`` comes
+    from the caller, so an unwritable path raises the ``OSError`` of the system.
+    """
     path = Path(path)
-    path.write_text(dumps(robot), encoding="utf-8")
+    text = dumps(robot)
+    path.write_text(text, encoding="utf-8")
     return path

@@ -46,9 +46,17 @@ class MotorTrajectory:
         return self.q @ C.T, self.qd @ C.T, self.qdd @ C.T
 
 
+MAX_SAMPLES: int = 10_000_000
+"""Most time samples of a trajectory (a few hundred MB of joint and torque arrays)."""
+
+
 def _time(span, n_samples: int) -> np.ndarray:
-    if int(n_samples) != n_samples or n_samples < 2:
-        raise ValueError(f"n_samples must be an integer >= 2, got {n_samples}")
+    if (isinstance(n_samples, bool) or not isinstance(n_samples, int | np.integer)
+            or not 2 <= n_samples <= MAX_SAMPLES):
+        raise ValueError(
+            f"n_samples must be an integer in 2..{MAX_SAMPLES} (MAX_SAMPLES), got "
+            f"{n_samples!r}"
+        )
     t0, t1 = (float(x) for x in span)
     if not (np.isfinite(t0) and np.isfinite(t1) and t1 > t0):
         raise ValueError(f"time span must be finite with end > start, got {span}")

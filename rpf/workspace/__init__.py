@@ -42,6 +42,26 @@ _FBP_OFFSETS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 MIN_LOOP_CELLS: float = 2.0
 """Boundary loops enclosing less than this many delta x delta grid cells are dropped."""
 
+MAX_JOINT_SAMPLES: int = 60_000_000
+"""Most (q2, q3) samples an envelope computes (0.05 deg over two full turns is 52 M).
+
+Each sample costs about 1 kB of temporaries in the FBP test (four neighbours, two
+IK branches each), so this bounds the memory near the machine sizes rpf targets."""
+MAX_GRID_CELLS: int = 60_000_000
+"""Most cells of the ``delta`` occupancy grid of an envelope."""
+BYTES_PER_SAMPLE: int = 1000
+"""Approximate memory of one envelope sample or grid cell [B], for the messages."""
+
+
+def check_sample_count(count: float, limit: int, what: str, hint: str) -> None:
+    """ValueError when ``count`` exceeds ``limit``, saying how large it would be."""
+    if not count <= limit:
+        gb = count * BYTES_PER_SAMPLE / 1e9
+        raise ValueError(
+            f"{what} (about {gb:.3g} GB of memory), more than the maximum of "
+            f"{limit}; {hint}"
+        )
+
 @dataclass(frozen=True)
 class Envelope:
     """The 2-3 envelope of one point of an RPF arm.
@@ -84,6 +104,14 @@ class Envelope:
                      if not o)
 
 
+def _positive(value, name: str, unit: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+        raise TypeError(f"{name} must be a number [{unit}], got {value!r}")
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a finite number > 0 [{unit}], got {value!r}")
+    return float(value)
+
+
 def check_limits(limits, n: int, name: str) -> np.ndarray:
     """Check joint limits: an (n, 2) array with lower < upper.
 
@@ -98,12 +126,22 @@ def check_limits(limits, n: int, name: str) -> np.ndarray:
     return lim
 
 
-def _joint_grid(plane: ArmPlane, step: float) -> tuple[np.ndarray, np.ndarray]:
-    axes = []
+def _joint_counts(plane: ArmPlane, step: float) -> list[float]:
+    counts = []
     for k in range(2):
         hi = min(plane.upper[k], plane.lower[k] + 2.0 * np.pi)
-        n = int(np.ceil((hi - plane.lower[k]) / step)) + 1
-        axes.append(np.linspace(plane.lower[k], hi, n))
+        counts.append(np.ceil((hi - plane.lower[k]) / step) + 1.0)
+    return counts
+
+
+def _joint_grid(plane: ArmPlane, step: float, name: str = "step_deg"):
+    counts = _joint_counts(plane, step)
+    check_sample_count(
+        counts[0] * counts[1], MAX_JOINT_SAMPLES,
+        f"{name} = {np.rad2deg(step):g} deg gives {counts[0]:.4g} x {counts[1]:.4g} "
+        "joint samples", f"use a larger {name} (MAX_JOINT_SAMPLES)")
+    axes = [np.linspace(plane.lower[k], min(plane.upper[k], plane.lower[k] + 2 * np.pi),
+                        int(counts[k])) for k in range(2)]
     return np.meshgrid(axes[0], axes[1], indexing="ij")
 
 
@@ -158,10 +196,8 @@ def envelope_23(robot: Robot, point: str = "wrist", *,
     -------
     Envelope
     """
-    if not (np.isfinite(step_deg) and step_deg > 0):
-        raise ValueError(f"step_deg must be a positive number, got {step_deg}")
-    if not (np.isfinite(delta) and delta > 0):
-        raise ValueError(f"delta must be a positive length [m], got {delta}")
+    step_deg = _positive(step_deg, "step_deg", "deg")
+    delta = _positive(delta, "delta", "m")
     plane = arm_plane(robot, point, wrist_q)
     if limits is not None:
         lim = check_limits(limits, 2, "limits of joints 2 and 3")
@@ -169,9 +205,13 @@ def envelope_23(robot: Robot, point: str = "wrist", *,
     step = np.deg2rad(step_deg)
     Q2, Q3 = _joint_grid(plane, step)
     samples = plane.forward(Q2, Q3).reshape(-1, 2)
-    boundary = samples[fbp_boundary(plane, samples, delta)]
     lo = samples.min(axis=0) - 3 * delta
     hi = samples.max(axis=0) + 3 * delta
+    cells = np.prod(np.ceil(hi / delta) - np.floor(lo / delta))
+    check_sample_count(
+        cells, MAX_GRID_CELLS, f"delta = {delta:g} m gives an occupancy grid of "
+        f"{cells:.4g} cells", "use a larger delta (MAX_GRID_CELLS)")
+    boundary = samples[fbp_boundary(plane, samples, delta)]
     # Cell centres at delta (k + 1/2): symmetric about w = 0 (used by the volume).
     grid_w = delta * (np.arange(np.floor(lo[0] / delta), np.ceil(hi[0] / delta)) + 0.5)
     grid_h = delta * (np.arange(np.floor(lo[1] / delta), np.ceil(hi[1] / delta)) + 0.5)
@@ -217,7 +257,8 @@ def validate_envelope(env: Envelope, step_fine_deg: float = 0.05) -> EnvelopeChe
     from scipy.spatial import cKDTree
 
     plane, delta = env.plane, env.delta
-    Q2, Q3 = _joint_grid(plane, np.deg2rad(step_fine_deg))
+    step_fine_deg = _positive(step_fine_deg, "step_fine_deg", "deg")
+    Q2, Q3 = _joint_grid(plane, np.deg2rad(step_fine_deg), "step_fine_deg")
     pts = plane.forward(Q2, Q3).reshape(-1, 2)
     j = np.floor(pts[:, 0] / delta - (env.grid_w[0] / delta - 0.5)).astype(int)
     i = np.floor(pts[:, 1] / delta - (env.grid_h[0] / delta - 0.5)).astype(int)
@@ -243,7 +284,8 @@ def validate_envelope(env: Envelope, step_fine_deg: float = 0.05) -> EnvelopeChe
 
 
 __all__ = [
-    "DEFAULT_DELTA_M", "DEFAULT_STEP_DEG", "POINTS", "ArmPlane", "Envelope",
+    "DEFAULT_DELTA_M", "DEFAULT_STEP_DEG", "MAX_GRID_CELLS", "MAX_JOINT_SAMPLES",
+    "POINTS", "ArmPlane", "Envelope",
     "EnvelopeCheck", "SweptEnvelope", "arm_plane", "check_limits", "envelope_123",
     "envelope_23", "fbp_boundary", "fbp_test_points", "save_mesh", "validate_envelope",
 ]

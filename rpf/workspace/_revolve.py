@@ -16,6 +16,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
 DEFAULT_THETA_STEP_DEG: float = 5.0
 """Angular step [deg] of the revolved mesh."""
+MAX_THETA_STEPS: int = 36_000
+"""Most theta1 rings of the revolved mesh (0.01 deg over a full turn)."""
 
 
 @dataclass(frozen=True)
@@ -124,6 +126,12 @@ def envelope_123(robot: Robot, env: Envelope | None = None, *, point: str = "wri
         env = envelope_23(robot, point, **kw)
     if not (np.isfinite(theta_step_deg) and theta_step_deg > 0):
         raise ValueError(f"theta_step_deg must be positive, got {theta_step_deg}")
+    if 360.0 / theta_step_deg > MAX_THETA_STEPS:
+        raise ValueError(
+            f"theta_step_deg = {theta_step_deg:g} deg gives up to "
+            f"{360.0 / theta_step_deg:.4g} mesh rings, more than MAX_THETA_STEPS = "
+            f"{MAX_THETA_STEPS}; use a larger theta_step_deg"
+        )
     s1, o1 = robot.joint_sign[0], robot.theta_offset[0]
     t_lo, t_hi = sorted((s1 * lo1 + o1, s1 * hi1 + o1))
     sweep = t_hi - t_lo
