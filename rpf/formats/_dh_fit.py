@@ -186,9 +186,10 @@ def merge_inertials(parts) -> Inertial:
     """
     parts = list(parts)
     mass = float(sum(m for m, _, _ in parts))
-    if mass <= 0.0:
-        return Inertial(0.0, np.zeros(3), np.zeros((3, 3)))
-    com = sum(m * c for m, c, _ in parts) / mass
+    if mass > 0.0:
+        com = sum(m * c for m, c, _ in parts) / mass
+    else:  # massless bodies may still carry rotor-like inertia
+        com = parts[0][1] if parts else np.zeros(3)
     inertia = np.zeros((3, 3))
     for m, c, inertia_k in parts:
         r = c - com
