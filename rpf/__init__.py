@@ -50,6 +50,7 @@ _LAZY_FUNCS = {
     "build_model": "model",
     "load_example_robot": "model",
     "from_urdf": "formats.urdf_import",
+    "to_mjcf": "formats.mjcf",
 }
 # file formats live in rpf.formats; these short names stay as they were
 _FORMAT_MODULES = {
@@ -73,6 +74,7 @@ __all__ = [
     "load_example_robot",
     "load_robot",
     "save",
+    "to_mjcf",
     "to_urdf",
 ]
 
