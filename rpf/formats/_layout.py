@@ -244,3 +244,10 @@ def layout(robot: Robot) -> Layout:
     out = Layout(robot, r, bodies)
     _drop_overlaps(out)
     return out
+
+
+def adjacent_bodies(lay: Layout) -> list[tuple[str, str]]:
+    """Pairs of bodies with collision geometry joined by one joint, or by a chain of
+    bodies without any (the MoveIt Setup Assistant's "adjacent" links)."""
+    with_geom = [b.name for b in lay.bodies if b.collision]
+    return list(zip(with_geom[:-1], with_geom[1:], strict=True))

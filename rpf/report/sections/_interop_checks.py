@@ -143,9 +143,17 @@ def mujoco_urdf(robot) -> Result:
     return _mujoco_checks(robot, model, mujoco)
 
 
-def _body_pose(mujoco, model, data, name) -> np.ndarray:
-    bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+def _frame_pose(mujoco, model, data, name) -> np.ndarray:
+    """World pose of a body (URDF import) or of a site (rpf's MJCF) named ``name``."""
     T = np.eye(4)
+    sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
+    if sid >= 0:
+        T[:3, :3] = data.site_xmat[sid].reshape(3, 3)
+        T[:3, 3] = data.site_xpos[sid]
+        return T
+    bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+    if bid < 0:
+        raise AssertionError(f"MuJoCo model has no body or site {name!r}")
     T[:3, :3] = data.xmat[bid].reshape(3, 3)
     T[:3, 3] = data.xpos[bid]
     return T
@@ -155,6 +163,29 @@ def joint_dofs(mujoco, model, robot) -> np.ndarray:
     """MuJoCo dof address of joint1..jointN."""
     return np.array([model.jnt_dofadr[mujoco.mj_name2id(
         model, mujoco.mjtObj.mjOBJ_JOINT, f"joint{i + 1}")] for i in range(robot.n)])
+
+
+def mujoco_mjcf(robot) -> Result:
+    """Load ``rpf.to_mjcf(robot)``: FK of the sites; with motors, M + A^ and
+    ``mj_inverse`` against ``rpf.dynamics.motor_inverse_dynamics``."""
+    import mujoco
+
+    from rpf.formats.mjcf import to_mjcf
+
+    model = mujoco.MjModel.from_xml_string(to_mjcf(robot))
+    reference = None
+    if robot.motors is not None and robot.inertials is not None:
+        from rpf import dynamics
+
+        A_hat = dynamics.reflected_inertia(robot)
+
+        def reference(s, k):
+            M, _ = reference_dynamics(robot, s.q[k], s.qd[k], s.qdd[k])
+            tau = dynamics.motor_inverse_dynamics(robot, s.q[k], s.qd[k], s.qdd[k],
+                                                  gravity=GRAVITY)
+            return M + A_hat, tau
+
+    return _mujoco_checks(robot, model, mujoco, reference)
 
 
 def _mujoco_checks(robot, model, mujoco, reference=None) -> Result:
@@ -176,7 +207,7 @@ def _mujoco_checks(robot, model, mujoco, reference=None) -> Result:
         data.qpos[dofs], data.qvel[dofs], data.qacc[dofs] = s.q[k], s.qd[k], s.qdd[k]
         mujoco.mj_kinematics(model, data)
         ref = reference_frames(robot, s.q[k])
-        fk.append(max(np.abs(_body_pose(mujoco, model, data, f) - T).max()
+        fk.append(max(np.abs(_frame_pose(mujoco, model, data, f) - T).max()
                       for f, T in ref.items()))
         if robot.inertials is None:
             continue
