@@ -1,16 +1,18 @@
 """One quick report per test session, shared by the report tests (HTML, provenance).
 
-Only the sections the checks need are built: robot_models (robot provenance texts and
-figures), inverse_kinematics, dynamics and motors_control (the widest tables, the
-"gain margin >= 10 dB" prose). A section broken by unrelated work is written into the
-report as failed; the page is still checked.
+Only fast sections are built (about 6 s in all): robot_models (robot provenance texts,
+figures), inverse_kinematics and dynamics (wide tables: the rigid-body B matrix is
+wider than 1000 px) and planar_redundant (more figures). motors_control (about 30 s
+in quick mode) is left out; its ">= 10 dB" prose is covered by a unit test of the
+Markdown clean-up. A section broken by unrelated work is written into the report as
+failed; the page is still checked.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-REPORT_SECTIONS = ("robot_models", "inverse_kinematics", "dynamics", "motors_control")
+REPORT_SECTIONS = ("robot_models", "inverse_kinematics", "dynamics", "planar_redundant")
 """The sections of the shared quick report."""
 
 _CACHE: dict[str, Path] = {}

@@ -1,4 +1,5 @@
-"""The main job: ``rpf reproduce`` regenerates every table and figure of both seeds.
+"""The main job: ``rpf reproduce`` regenerates every table and figure of the thesis
+and the paper.
 
 It prints a line per section on stderr as the section starts and ends (with its time)
 and progress bars for long steps; ``-q/--quiet`` silences them. The section names of

@@ -227,7 +227,7 @@ def reproduce(
     only: list[str] | None = None,
     progress: bool = False,
 ):
-    """Regenerate every table and figure of both seeds into ``out_dir``.
+    """Regenerate every table and figure of the thesis and the paper into ``out_dir``.
 
     Returns the path of ``report.md``; ``report.html`` is written beside it. ``only``
     names section modules (see :func:`section_names`); an unknown name or an output
