@@ -60,6 +60,10 @@ EXPECTED_KIND = {
     "yaskawa_mh5": "fanuc",
     "puma560": "puma", "puma560_thesis": "puma",
     "planar_redundant_proposed": None, "planar_redundant_conventional": None,
+    # imported from ROS-Industrial URDFs (tests/test_urdf_import_library.py)
+    "fanuc_m10ia_urdf": "fanuc", "fanuc_m16ib_20_urdf": "fanuc",
+    "fanuc_lrmate200ib_urdf": "fanuc", "kuka_kr6_r700_sixx_urdf": "puma",
+    "kuka_kr10_r1420_urdf": "puma", "kuka_kr16_2_urdf": "puma",
 }
 # Files written by colleagues (their own tests check their numbers).
 OTHER_OWNERS = {"puma560_thesis", "planar_redundant_proposed",
@@ -91,7 +95,9 @@ OPW_FILES = {
     **{s: ("W", "kawasaki") for s in ("kawasaki_rs007l", "kawasaki_rs007n")},
 }
 # Files whose numbers a test below compares with an independent reference.
-CHECKED_ELSEWHERE = {"abb_irb1400", "fanuc_arcmate120il", "puma560"}
+CHECKED_ELSEWHERE = {"abb_irb1400", "fanuc_arcmate120il", "puma560"} | {
+    s for s in EXPECTED_KIND if s.endswith("_urdf")
+}
 PEER_SETS = {"abb_irb2400_10": "Irb2400_10", "kuka_kr6_r700_sixx": "KukaKR6_R700_sixx"}
 REQUIRED_BRANDS = {"ABB", "KUKA", "Fanuc", "Yaskawa", "Staubli", "Kawasaki"}
 MIN_INDUSTRIAL = 24

@@ -12,6 +12,8 @@ import numpy as np
 
 from rpf.robot import K_TOL, SPHERICAL_WRIST_TOL_M, Robot
 
+ROUND_OFF_RAD: float = 1e-15
+"""Angle deviations below this [rad] are shown as 0 (cos(pi/2) round-off)."""
 # (joint index i, "perpendicular" or "parallel") for axes i and i + 1 (thesis Eq. 3)
 _ANGLE_CONDITIONS = (
     (1, "perpendicular"),
@@ -58,6 +60,7 @@ def rpf_checks(robot: Robot) -> list[RpfCheck]:
         else:
             dev = abs(np.arcsin(np.clip(abs(np.sin(alpha)), 0.0, 1.0)))
             trig = abs(np.cos(alpha))
+        dev = 0.0 if dev < ROUND_OFF_RAD else dev
         out.append(
             RpfCheck(
                 f"axes {i} and {i + 1} {kind} (alpha{i} = "
