@@ -110,3 +110,21 @@ def fixed_axis_equivalent(inertia, axis) -> np.ndarray:
     a = a / np.linalg.norm(a)
     k = float(a @ np.asarray(inertia, dtype=float) @ a)
     return k * np.eye(3)
+
+
+class InertiaWarning(UserWarning):
+    """A link inertia that no physical body can have (triangle inequality broken)."""
+
+
+def warn_inconsistent(robot, source: str) -> None:
+    """Warn (``InertiaWarning``, once per robot and message) about broken tensors."""
+    import warnings
+
+    lines = describe(robot)
+    if lines:
+        warnings.warn(
+            f"{source}: {robot.name}: inertia tensors break the triangle inequality: "
+            + "; ".join(lines),
+            InertiaWarning,
+            stacklevel=3,
+        )

@@ -15,6 +15,7 @@ import numpy as np
 
 from rpf import transforms as tf
 from rpf._data_paths import data_dir
+from rpf.formats._inertia import warn_inconsistent
 from rpf.errors import RobotDefinitionError, RobotFileError, UnknownRobotError
 from rpf.robot import Inertial, Motor, Robot
 
@@ -392,7 +393,9 @@ def load_file(path) -> Robot:
         raise RobotFileError(
             f"{shown_path(path)}: cannot read the robot file: {exc.strerror or exc}"
         ) from exc
-    return robot_from_dict(data, str(path))
+    robot = robot_from_dict(data, str(path))
+    warn_inconsistent(robot, shown_path(path))
+    return robot
 
 
 def list_robots() -> list[str]:
