@@ -410,6 +410,16 @@ class Robot:
             T = T @ A[..., i, :, :]
         return T @ self.tool
 
+    def describe(self) -> str:
+        """D-H table, K, kind, limits and the data held, as text (``print(robot)``)."""
+        from rpf.robot_text import describe
+
+        return describe(self)
+
+    def __str__(self) -> str:
+        return self.describe()
+
     def __repr__(self) -> str:
-        kind = self.kind if self.is_rpf else "non-RPF"
-        return f"Robot({self.name!r}, n={self.n}, {kind})"
+        from rpf.robot_text import short_repr
+
+        return short_repr(self)

@@ -20,6 +20,7 @@ LAYERS = {
     "_jit": 0,
     "refdata": 0,
     "robot": 1,
+    "robot_text": 1,
     "formats": 1,
     "opw": 1,
     "model": 2,
