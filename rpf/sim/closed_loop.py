@@ -13,6 +13,7 @@ import pinocchio as pin
 from scipy.integrate import solve_ivp
 
 from rpf import transforms as tf
+from rpf import _jit
 from rpf.control import PIDesign, design_pi, design_pid, thesis_pi
 from rpf.dynamics import motor_coupling
 from rpf.model import build_model
@@ -194,6 +195,24 @@ class _Plant:
         self.traj, self.ff = trajectory, feedforward
         self._lim_gain = self.L / CURRENT_LIMIT_TIME_S
         self._kp_safe = np.where(self.kp > 0, self.kp, 1.0)
+        self._jit = self._jit_args()
+
+    def _jit_args(self):
+        """The compiled right-hand side and its constant arguments, or None."""
+        k = _jit.kernels("rpf.sim._jit")
+        if k is None:
+            return None
+        own = {"lim_gain": self._lim_gain, "kp_safe": self._kp_safe}
+        S = np.array([own[r] if r in own else getattr(self, r) for r in k.ROWS],
+                     dtype=float)
+        G = np.ascontiguousarray(np.stack([self.gam, self.A_hat, self.B_hat]),
+                                 dtype=float)
+        traj = self.traj
+        mode = {"none": k.FF_NONE, "motor": k.FF_MOTOR}.get(self.ff, k.FF_GIVEN)
+        consts = (S, G, np.ascontiguousarray(traj._coef, dtype=float),
+                  np.array(traj._knots, dtype=float),
+                  np.ascontiguousarray(traj.points, dtype=float))
+        return k.rhs, mode, mode == k.FF_GIVEN, np.zeros(self.n), consts
 
     def motor_voltage(self, qd_ref, qdd_ref, jerk_ref) -> np.ndarray:
         """Inverse of each joint's own linear motor model.
@@ -256,6 +275,22 @@ class _Plant:
         return v, v_cmd, e
 
     def rhs(self, t, x):
+        """dx/dt: Pinocchio's M and h, the rest in one numba call (`rpf.sim._jit`)."""
+        if self._jit is None:
+            return self.rhs_numpy(t, x)
+        rhs, mode, given, ffv, consts = self._jit
+        n = self.n
+        q, qd = x[:n], x[n:2 * n]
+        # Pinocchio >= 3 fills both triangles of the CRBA mass matrix.
+        M = pin.crba(self.model, self.data, q)
+        h = pin.nonLinearEffects(self.model, self.data, q, qd)
+        if given:  # this feed-forward needs Pinocchio as well
+            ref = self.traj.evaluate(t)
+            ffv = self.feedforward_voltage(*ref, self.traj.jerk(t))
+        return rhs(t, x, M, h, ffv, mode, *consts)
+
+    def rhs_numpy(self, t, x):
+        """`rhs` in numpy (the reference of the compiled kernel)."""
         n = self.n
         q, qd, i, y = x[:n], x[n:2 * n], x[2 * n:3 * n], x[4 * n:5 * n]
         ref = self.traj.evaluate(t)
@@ -295,6 +330,24 @@ class _Plant:
         M = pin.crba(self.model, self.data, q) + self.A_hat
         pe = pin.computePotentialEnergy(self.model, self.data, q)
         return 0.5 * qd @ M @ qd, float(pe), 0.5 * self.L @ (i * i)
+
+    def stored_energies(self, q, qd, i) -> np.ndarray:
+        """`stored_energy` of N samples (rows of q, qd, i), shape (N, 3) [J].
+
+        Pinocchio is called once per sample for the mass matrix and the potential
+        energy; the quadratic forms are one vectorised step.
+        """
+        model, data = self.model, self.data
+        N = q.shape[0]
+        M = np.empty((N, self.n, self.n))
+        out = np.empty((N, 3))
+        for k in range(N):
+            M[k] = pin.crba(model, data, q[k])
+            out[k, 1] = pin.computePotentialEnergy(model, data, q[k])
+        M += self.A_hat
+        out[:, 0] = 0.5 * np.einsum("ni,nij,nj->n", qd, M, qd)
+        out[:, 2] = 0.5 * (i * i) @ self.L
+        return out
 
 
 def simulate(robot: Robot, *, controller: str = "designed", designs=None,
@@ -426,7 +479,7 @@ def _result(plant, sol, designs, name, feedforward, method, wall, source) -> Sim
     n, X = plant.n, sol.y.T
     q, qd, i = X[:, :n], X[:, n:2 * n], X[:, 2 * n:3 * n]
     v, v_cmd, _ = plant.voltage(sol.t, X)
-    stored = np.array([plant.stored_energy(*s) for s in zip(q, qd, i, strict=True)])
+    stored = plant.stored_energies(q, qd, i)
     q_ref = plant.traj.evaluate(sol.t)[0]
     sat = np.abs(v_cmd) > plant.vmax
     clipped = np.clip(v_cmd, -plant.vmax, plant.vmax)
