@@ -20,8 +20,11 @@ from rpf.ik._select import (
 )
 from rpf.ik._types import (
     BRANCHES,
-    ELBOW_TOL,
-    REACH_TOL_M2,
+    ELBOW_NEAR_TOL,
+    LABEL_CHECK_REL,
+    LABEL_TIE_REL,
+    REACH_TOL_REL,
+    WRIST_NEAR_TOL,
     WRIST_SINGULAR_TOL,
     IKSolutions,
 )
@@ -37,7 +40,8 @@ def __getattr__(name: str):
 
 
 __all__ = [
-    "BRANCHES", "ELBOW_TOL", "IKCandidates", "IKSolutions", "NumericIKResult",
-    "PathSolution", "REACH_TOL_M2", "WRIST_SINGULAR_TOL", "configuration", "flip",
+    "BRANCHES", "ELBOW_NEAR_TOL", "IKCandidates", "IKSolutions", "LABEL_CHECK_REL",
+    "LABEL_TIE_REL", "NumericIKResult", "PathSolution", "REACH_TOL_REL",
+    "WRIST_NEAR_TOL", "WRIST_SINGULAR_TOL", "configuration", "flip",
     "follow_path", "nearest", "solve", "solve_batch", "solve_numeric", "within_limits",
 ]

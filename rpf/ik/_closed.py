@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from rpf import transforms as tf
+from rpf.ik._config import labels_theta
 from rpf.ik._steps import MATH, NUMPY, arm, branch, in_frame1, twin, wrist_centre
 from rpf.ik._params import QConstants, _Params, _params
 from rpf.ik._types import BRANCHES, IKSolutions
@@ -29,7 +30,7 @@ _BOOL_ROWS: dict[tuple[bool, ...], np.ndarray] = {}
 _BRANCH_INDEX = {tuple(int(v) for v in row): i for i, row in enumerate(BRANCHES)}
 
 
-def _theta_branches(P: _Params, T06: np.ndarray, theta4_ref):
+def _theta_branches(P: _Params, T06: np.ndarray, refs):
     """All eight D-H angle sets for N flange poses in frame 0.
 
     Parameters
@@ -38,13 +39,17 @@ def _theta_branches(P: _Params, T06: np.ndarray, theta4_ref):
         Robot numbers.
     T06 : ndarray, shape (N, 4, 4)
         Pose of D-H frame 6 in D-H frame 0 [m].
-    theta4_ref : float or ndarray, shape (N,)
-        theta4 [rad] used at a degenerate wrist.
+    refs : (theta1_ref, theta2_ref, theta4_ref), floats or arrays of shape (N,)
+        theta1, theta2 and theta4 [rad] used at a degenerate shoulder, elbow
+        and wrist.
 
     Returns
     -------
     theta : ndarray, shape (N, 8, 6)
     valid, singular : ndarray of bool, shape (N, 8)
+    check, defer : ndarray of bool, shape (N,)
+        Poses with a label near its tie (re-evaluate the labels), and poses
+        near a singularity that the scalar kernel must compute.
 
     Notes
     -----
@@ -55,15 +60,19 @@ def _theta_branches(P: _Params, T06: np.ndarray, theta4_ref):
     """
     n, a, p = ([T06[:, i, j : j + 1] for i in range(3)] for j in (0, 2, 3))
     px, py, pz = wrist_centre(P, n, a, p)
-    th1, c1, s1, x, y, acos_c, sin_c, u, valid = arm(P, px, py, pz, _A2, NUMPY)
+    th1_ref, th2_ref, th4_ref = (np.reshape(v, (-1, 1)) for v in refs)
+    th1, c1, s1, x, y, acos_c, sin_c, u, valid, r, edge = arm(
+        P, px, py, pz, _A2, th1_ref, NUMPY)
+    r, edge = np.broadcast_to(r, th1.shape), np.broadcast_to(edge, th1.shape)
     ha, ca, K1_az = in_frame1(P, c1, s1, a)
     hn, cn, K1_nz = in_frame1(P, c1, s1, n)
     # expand (N, 2) -> (N, 4) in the order (A, E) of BRANCHES[:4]
-    th1, x, acos_c, sin_c, u, ha, ca, hn, cn, valid = (
-        v[:, _IDX4] for v in (th1, x, acos_c, sin_c, u, ha, ca, hn, cn, valid))
-    th2, th3, th4, th5, th6, sing, w_pos = branch(
+    th1, x, acos_c, sin_c, u, ha, ca, hn, cn, valid, r, edge = (
+        v[:, _IDX4]
+        for v in (th1, x, acos_c, sin_c, u, ha, ca, hn, cn, valid, r, edge))
+    th2, th3, th4, th5, th6, sing, w_pos, check, near = branch(
         P, x, y, acos_c, sin_c, u, _AE4, (ha, ca, K1_az), (hn, cn, K1_nz),
-        np.reshape(theta4_ref, (-1, 1)), NUMPY)
+        (th2_ref, th4_ref), NUMPY)
     base = np.stack([th1, th2, th3, th4, th5, th6], axis=-1)
     other = np.stack([th1, th2, th3, *twin(th4, th5, th6)], axis=-1)
     w_pos = w_pos[..., None]
@@ -71,10 +80,12 @@ def _theta_branches(P: _Params, T06: np.ndarray, theta4_ref):
         [np.where(w_pos, base, other), np.where(w_pos, other, base)], axis=1)
     valid8 = np.concatenate([valid, valid], axis=1)
     sing8 = np.concatenate([sing, sing], axis=1) & valid8
-    return theta, valid8, sing8
+    check = ((check | (r < P.check_m)) & valid).any(axis=1)
+    defer = edge.any(axis=1) | (near & valid).any(axis=1)
+    return theta, valid8, sing8, check, defer
 
 
-def _theta_rows(P: _Params, T06, theta4_ref: float):
+def _theta_rows(P: _Params, T06, refs: tuple[float, float, float]):
     """The eight D-H angle rows of one flange pose, with Python floats.
 
     Parameters
@@ -83,14 +94,17 @@ def _theta_rows(P: _Params, T06, theta4_ref: float):
         Robot numbers.
     T06 : list of 4 lists of 4 floats
         Pose of D-H frame 6 in D-H frame 0 [m] (``ndarray.tolist()``).
-    theta4_ref : float
-        theta4 [rad] used at a degenerate wrist.
+    refs : (float, float, float)
+        theta1, theta2 and theta4 [rad] used at a degenerate shoulder, elbow
+        and wrist.
 
     Returns
     -------
     theta : list of 48 floats
         The (8, 6) angles row by row; NaN rows where the branch does not exist.
     valid, singular : list of 8 bool
+    check : bool
+        A label of a valid row is near its tie: re-evaluate the labels.
 
     Notes
     -----
@@ -103,21 +117,77 @@ def _theta_rows(P: _Params, T06, theta4_ref: float):
     theta = [math.nan] * 48
     valid = [False] * 8
     sing = [False] * 8
+    check = False
     ops = MATH
+    theta1_ref, refs24 = refs[0], refs[1:]
     for row, A in _ARM_ROWS:
-        th1, c1, s1, x, y, acos_c, sin_c, u, reach = arm(P, px, py, pz, A, ops)
+        th1, c1, s1, x, y, acos_c, sin_c, u, reach, r, _ = arm(
+            P, px, py, pz, A, theta1_ref, ops)
         if not reach:
             continue
+        check = check or r < P.check_m
         a_1, n_1 = in_frame1(P, c1, s1, a), in_frame1(P, c1, s1, n)
         for i, AE in ((row, A), (row + 1, -A)):
-            th2, th3, th4, th5, th6, sg, w_pos = branch(
-                P, x, y, acos_c, sin_c, u, AE, a_1, n_1, theta4_ref, ops)
+            th2, th3, th4, th5, th6, sg, w_pos, chk, _ = branch(
+                P, x, y, acos_c, sin_c, u, AE, a_1, n_1, refs24, ops)
+            check = check or chk
             j, k = (6 * i, 6 * i + 24) if w_pos else (6 * i + 24, 6 * i)
             theta[j : j + 6] = th1, th2, th3, th4, th5, th6
             theta[k : k + 6] = th1, th2, th3, *twin(th4, th5, th6)
             valid[i] = valid[i + 4] = True
             sing[i] = sing[i + 4] = sg
-    return theta, valid, sing
+    return theta, valid, sing, check
+
+
+def _settle(P: _Params, q: np.ndarray, valid, sing):
+    """Put each valid row under its own label (the rule of `configuration`).
+
+    Rows whose label, evaluated by `labels_theta` on the returned joint values,
+    differs from their slot move to the slot of their label; a row whose slot is
+    already held (by a row that carries that label) is dropped: this happens only
+    for two rows that coincide to round-off at a shoulder or elbow tie (or, in
+    principle, at ``|cos theta6|`` exactly on the tie band).
+
+    Parameters
+    ----------
+    q : ndarray, shape (8, 6)
+    valid, sing : sequence of 8 bool
+
+    Returns
+    -------
+    q, valid, sing : ndarray (8, 6), list, list
+    """
+    valid = [bool(v) for v in valid]
+    rows = [i for i in range(8) if valid[i]]
+    if not rows:
+        return q, valid, list(sing)
+    lab = labels_theta(P, P.sign * q[rows] + P.offset)
+    slots = (2 * (lab[:, 0] < 0) + (lab[:, 1] < 0) + 4 * (lab[:, 2] < 0)).tolist()
+    if slots == rows:
+        return q, valid, list(sing)
+    out_q = np.full((8, 6), np.nan)
+    out_valid, out_sing = [False] * 8, [False] * 8
+    pairs = list(zip(rows, slots, strict=True))
+    # rows already under their own label first, then the moved ones in row order
+    for i, k in [p for p in pairs if p[0] == p[1]] + [p for p in pairs if p[0] != p[1]]:
+        if not out_valid[k]:
+            out_q[k], out_valid[k], out_sing[k] = q[i], True, sing[i]
+    return out_q, out_valid, out_sing
+
+
+def _solve_rows(P: _Params, rows, refs: tuple[float, float, float]):
+    """q (8, 6), valid and singular (lists) of one pose in frame 0 (``tolist()``).
+
+    The single-pose path of `solve`; `solve_batch` runs it too for poses near a
+    singularity, so that both return bit-identical rows there.
+    """
+    theta, valid, sing, check = _theta_rows(P, rows, refs)
+    theta = np.fromiter(theta, float, 48)  # faster than np.array for a flat list
+    theta.shape = (8, 6)
+    q = _q_from_theta(theta, P.q_single)  # the NaN rows stay NaN
+    if check:
+        q, valid, sing = _settle(P, q, valid, sing)
+    return q, valid, sing
 
 
 def _bool_row(flags: list) -> np.ndarray:
@@ -179,24 +249,30 @@ def _q_from_theta(theta: np.ndarray, c: QConstants) -> np.ndarray:
     return q
 
 
-def _theta4_ref(P: _Params, q_seed, lead_shape) -> np.ndarray | float:
-    """theta4 [rad] for a degenerate wrist: from the seed's q4, else q4 = 0."""
+def _refs(P: _Params, q_seed, lead_shape):
+    """(theta1, theta2, theta4) [rad] for a degenerate shoulder, elbow and wrist.
+
+    From the seed's q1, q2 and q4, else q1 = q2 = q4 = 0. Floats for one pose
+    (``lead_shape == ()``), else three arrays of shape (N,).
+    """
     if q_seed is None:
-        return P.offset4
+        return P.offset1, P.offset2, P.offset4
     if (lead_shape == () and type(q_seed) is np.ndarray and q_seed.shape == (6,)
             and q_seed.dtype == np.float64):
         seed = q_seed.tolist()
         # a NaN or inf makes the sum non-finite; check_finite then says which
         if math.isfinite(sum(seed)):
-            return P.sign4 * seed[3] + P.offset4
+            return (P.sign1 * seed[0] + P.offset1, P.sign2 * seed[1] + P.offset2,
+                    P.sign4 * seed[3] + P.offset4)
     q_seed = tf.check_finite(q_seed, "q_seed", (..., 6))
-    ref = P.sign4 * q_seed[..., 3] + P.offset4
+    refs = (P.sign1 * q_seed[..., 0] + P.offset1, P.sign2 * q_seed[..., 1] + P.offset2,
+            P.sign4 * q_seed[..., 3] + P.offset4)
     if lead_shape == ():
         if q_seed.shape != (6,):
             raise ValueError(
                 f"q_seed must have shape (6,), got {q_seed.shape}; use solve_batch")
-        return float(ref)
-    return np.broadcast_to(ref, lead_shape).reshape(-1)
+        return tuple(float(v) for v in refs)
+    return tuple(np.broadcast_to(v, lead_shape).reshape(-1) for v in refs)
 
 
 def _branch_index(config) -> int:
@@ -225,7 +301,9 @@ def solve(robot: Robot, T, config=None, q_seed=None) -> IKSolutions:
         Return only this branch (one row).
     q_seed : ndarray, shape (6,), optional
         Current joint values [rad]; at a degenerate wrist q4 keeps the seed's value
-        (else q4 = 0) and q6 takes the rest.
+        (else q4 = 0) and q6 takes the rest; at a degenerate shoulder (wrist
+        centre on the joint-1 axis) q1 keeps the seed's value (else q1 = 0), and
+        at a degenerate elbow (wrist centre on the joint-2 axis) q2 does.
 
     Returns
     -------
@@ -266,10 +344,7 @@ def solve(robot: Robot, T, config=None, q_seed=None) -> IKSolutions:
                 f"T must have shape (4, 4), got {T.shape}; use solve_batch")
     if rows is None or P.base_inv is not None or P.tool_inv is not None:
         rows = _to_frame0(P, T).tolist()
-    theta, valid, sing = _theta_rows(P, rows, _theta4_ref(P, q_seed, ()))
-    theta = np.fromiter(theta, float, 48)  # faster than np.array for a flat list
-    theta.shape = (8, 6)
-    q = _q_from_theta(theta, P.q_single)  # the NaN rows stay NaN
+    q, valid, sing = _solve_rows(P, rows, _refs(P, q_seed, ()))
     valid, sing, cfg = _bool_row(valid), _bool_row(sing), BRANCHES.copy()
     if config is not None:
         i = _branch_index(config)
@@ -309,8 +384,16 @@ def solve_batch(robot: Robot, T, q_seed=None) -> IKSolutions:
     if T.ndim != 3:
         raise ValueError(f"T must have shape (N, 4, 4), got {T.shape}; use solve")
     N = T.shape[0]
-    ref = _theta4_ref(P, q_seed, (N,))
-    theta, valid, sing = _theta_branches(P, _to_frame0(P, T), ref)
+    refs = _refs(P, q_seed, (N,))
+    theta, valid, sing, check, defer = _theta_branches(P, _to_frame0(P, T), refs)
     q = _q_from_theta(theta, P.q_batch)
     q[~valid] = np.nan
+    refs = [np.broadcast_to(v, (N,)) for v in refs]
+    for i in np.flatnonzero(defer | check).tolist():
+        if defer[i]:  # the scalar kernel of solve, on the same frame-0 pose
+            rows = _to_frame0(P, T[i]).tolist()
+            q[i], valid[i], sing[i] = _solve_rows(
+                P, rows, tuple(float(v[i]) for v in refs))
+        else:
+            q[i], valid[i], sing[i] = _settle(P, q[i], valid[i], sing[i])
     return IKSolutions(q, valid, BRANCHES.copy(), sing)

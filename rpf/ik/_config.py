@@ -7,12 +7,44 @@ import numpy as np
 from rpf import transforms as tf
 from rpf.ik._params import _params
 from rpf.ik._steps import twin
+from rpf.ik._types import LABEL_TIE_REL
 from rpf.robot import Robot
 
 
-def _sign(x) -> np.ndarray:
-    # sign(0) := +1 so that every joint vector gets a label
-    return np.where(np.asarray(x) >= 0.0, 1, -1)
+def labels_theta(P, theta) -> np.ndarray:
+    """The (A, E, W) labels of D-H angles: the one tie rule of every IK path.
+
+    Parameters
+    ----------
+    P : _Params
+        Robot numbers (`rpf.ik._params`).
+    theta : ndarray, shape (..., 6)
+        D-H angles [rad], ``joint_sign * q + theta_offset``.
+
+    Returns
+    -------
+    ndarray of int, shape (..., 3)
+
+    Notes
+    -----
+    `configuration` and the kernels of `solve` / `solve_batch` (for rows near a
+    tie) call this very function on the very joint values they return, so a
+    returned row's label always equals ``configuration(robot, row)``. Ties
+    (`LABEL_TIE_REL`): a reach value or ``C_b`` within ``LABEL_TIE_REL * L`` of 0
+    counts as 0, and ``sign(0)`` is +1; W uses ``sign(K5 sin theta6)`` when
+    ``|cos theta6| <= LABEL_TIE_REL``. Only ``cos``, ``sin`` and arithmetic are
+    used (numpy, elementwise), so the result does not depend on the batch shape.
+    """
+    t2, t3, t6 = theta[..., 1], theta[..., 2], theta[..., 5]
+    reach = (P.a1 + P.a2 * np.cos(t2) + P.a3 * np.cos(t2 + P.K2 * t3)
+             + P.K3d4 * np.sin(P.K2 * t2 + t3))
+    A = np.where(reach > P.tie_m, -1, 1)
+    c_b = P.K3d4 * np.cos(t3) - P.a3 * np.sin(t3)
+    E = np.where(c_b < -P.tie_m, -A, A)
+    c6 = np.cos(t6)
+    W = np.where(np.abs(c6) > LABEL_TIE_REL, np.where(P.K5K6 * c6 > 0.0, 1, -1),
+                 np.where(P.K5 * np.sin(t6) >= 0.0, 1, -1))
+    return np.stack([A, E, W], axis=-1).astype(int)
 
 
 def configuration(robot: Robot, q):
@@ -46,8 +78,10 @@ def configuration(robot: Robot, q):
       ``s . z4 = K5 K6 cos theta6`` and ``n . z4 = K5 sin theta6``, so W picks the
       half-plane of theta6 and the flip twin (`flip`) has the opposite W.
 
-    ``sign(0)`` counts as +1. The labels equal the ``config`` rows that `solve`
-    attaches to its solutions.
+    ``sign(0)`` counts as +1, and so does a value within the tie band
+    `LABEL_TIE_REL` (see `labels_theta`, the one rule shared with the kernels):
+    every valid row that `solve` or `solve_batch` returns carries exactly this
+    label.
 
     Examples
     --------
@@ -58,20 +92,7 @@ def configuration(robot: Robot, q):
     """
     P = _params(robot)
     q = tf.check_finite(q, "q", (..., 6))
-    K1, K2, K3, K4, K5, K6 = P.K
-    th = robot.theta(q)
-    a, d = robot.a, robot.d
-    t2, t3 = th[..., 1], th[..., 2]
-    reach = (a[0] + a[1] * np.cos(t2) + a[2] * np.cos(t2 + K2 * t3)
-             + K3 * d[3] * np.sin(K2 * t2 + t3))
-    A = _sign(-reach)
-    E = A * _sign(K3 * d[3] * np.cos(t3) - a[2] * np.sin(t3))
-    frames = robot.fk_frames(q)
-    z4 = frames[..., 4, :3, 2]
-    s_dot = np.sum(frames[..., 6, :3, 1] * z4, axis=-1)
-    n_dot = np.sum(frames[..., 6, :3, 0] * z4, axis=-1)
-    W = np.where(s_dot != 0.0, _sign(s_dot), _sign(n_dot))
-    out = np.stack([A, E, W], axis=-1).astype(int)
+    out = labels_theta(P, P.sign * q + P.offset)
     if out.ndim == 1:
         return tuple(int(v) for v in out)
     return out

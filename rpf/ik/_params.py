@@ -10,6 +10,13 @@ import numpy as np
 
 from rpf import transforms as tf
 from rpf.errors import NotRPFError
+from rpf.ik._types import (
+    LABEL_CHECK_REL,
+    LABEL_TIE_REL,
+    REACH_TOL_REL,
+    SHOULDER_NEAR_REL,
+    SHOULDER_SINGULAR_REL,
+)
 from rpf.robot import Robot
 
 DEGENERATE_LENGTH_M: float = 1e-12
@@ -50,6 +57,7 @@ class _Params:
     rho: float  # sqrt(a3^2 + d4^2)
     gamma: float  # atan2(K3 d4, a3)
     D2: float  # D * D
+    absD: float  # |D|
     K1D: float  # K1 * D
     a2_sq: float  # a2 * a2
     rho_sq: float  # rho * rho
@@ -65,6 +73,25 @@ class _Params:
     sign: np.ndarray
     offset4: float  # theta_offset of joint 4 [rad]
     sign4: float  # joint_sign of joint 4
+    length: float  # the length scale L of REACH_TOL_REL [m]
+    r2_min: float  # smallest accepted r^2 = px^2 + py^2 - D^2 [m^2]
+    w_sum: float  # |a2 + rho| [m] (signed a2): w of the boundary where C = 1
+    w_dif: float  # |a2 - rho| [m] (signed a2): w of the boundary where C = -1
+    w_min: float  # accepted w (wrist centre from joint 2) in [w_min, w_max] [m]
+    w_max: float
+    tie_m: float  # LABEL_TIE_REL * L [m]
+    check_m: float  # LABEL_CHECK_REL * L [m]
+    shoulder_free: bool  # |D| small enough for a degenerate shoulder
+    shoulder_sing2: float  # (SHOULDER_SINGULAR_REL * L)^2 [m^2]
+    shoulder_near2: float  # (SHOULDER_NEAR_REL * L)^2 [m^2]
+    elbow_free: bool  # | |a2| - rho | small enough for a degenerate elbow
+    elbow_sing2: float  # (SHOULDER_SINGULAR_REL * L)^2 [m^2]
+    offset2: float
+    sign2: float
+    offset1: float  # theta_offset of joint 1 [rad]
+    sign1: float  # joint_sign of joint 1
+    a3: float
+    K3d4: float  # K3 * d4
     base_inv: np.ndarray | None
     tool_inv: np.ndarray | None
     q_batch: QConstants  # for theta (N, 8, 6): (6,) arrays and floats
@@ -99,6 +126,12 @@ def _params(robot: Robot) -> _Params:
     D = d[1] + K2 * d[2]
     k23 = K2 * K3
     eye = np.eye(4)
+    length = float(np.abs(robot.a).sum() + np.abs(robot.d).sum()
+                   + np.linalg.norm(robot.base[:3, 3])
+                   + np.linalg.norm(robot.tool[:3, 3]))
+    tol = REACH_TOL_REL * length
+    r2_min = -D * D if abs(D) <= tol else -tol * (2.0 * abs(D) - tol)
+    w_sum, w_dif = abs(a[1] + rho), abs(a[1] - rho)
     base_inv = None if np.array_equal(robot.base, eye) else tf.invert_pose(robot.base)
     tool_inv = None if np.array_equal(robot.tool, eye) else tf.invert_pose(robot.tool)
     offset = np.array(robot.theta_offset)
@@ -109,12 +142,23 @@ def _params(robot: Robot) -> _Params:
         K=K, K1=K1, K2=K2, K4=K4, K5=K5, K6=K6,
         a1=a[0], a2=a[1], a6=a[5], d1=d[0], D=D, rho=rho,
         gamma=float(np.arctan2(K3 * d[3], a[2])),
-        D2=D * D, K1D=K1 * D, a2_sq=a[1] * a[1], rho_sq=rho * rho,
+        D2=D * D, absD=abs(D), K1D=K1 * D, a2_sq=a[1] * a[1], rho_sq=rho * rho,
         two_a2_rho=2.0 * a[1] * rho, neg_K2_rho=-K2 * rho,
         k23=k23, K1_k23=K1 * k23, K6_d6=K6 * d[5],
         neg_K4K5=-K4 * K5, K4K5=K4 * K5, K5K6=K5 * K6,
         offset=offset, sign=sign,
         offset4=float(offset[3]), sign4=float(sign[3]),
+        length=length, r2_min=float(r2_min), w_sum=w_sum, w_dif=w_dif,
+        w_min=min(w_sum, w_dif) - tol, w_max=max(w_sum, w_dif) + tol,
+        tie_m=LABEL_TIE_REL * length, check_m=LABEL_CHECK_REL * length,
+        shoulder_free=bool(abs(D) < SHOULDER_SINGULAR_REL * length),
+        shoulder_sing2=(SHOULDER_SINGULAR_REL * length) ** 2,
+        shoulder_near2=(SHOULDER_NEAR_REL * length) ** 2,
+        elbow_free=bool(abs(abs(a[1]) - rho) < SHOULDER_SINGULAR_REL * length),
+        elbow_sing2=(SHOULDER_SINGULAR_REL * length) ** 2,
+        offset2=float(offset[1]), sign2=float(sign[1]),
+        offset1=float(offset[0]), sign1=float(sign[0]),
+        a3=a[2], K3d4=K3 * d[3],
         base_inv=base_inv, tool_inv=tool_inv, q_batch=q_batch, q_single=q_single,
     )
     _CACHE[robot] = P

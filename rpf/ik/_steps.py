@@ -17,9 +17,16 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from rpf.ik._types import ELBOW_TOL, REACH_TOL_M2, WRIST_SINGULAR_TOL
+from rpf.ik._types import (
+    ELBOW_NEAR_TOL,
+    LABEL_CHECK_REL,
+    WRIST_NEAR_TOL,
+    WRIST_SINGULAR_TOL,
+)
 
-_ELBOW_MAX = 1.0 + ELBOW_TOL
+_ELBOW_NEAR_SQ = ELBOW_NEAR_TOL * ELBOW_NEAR_TOL
+_SHOULDER_EDGE = -4.0  # r^2 within 4 slacks of 0 (r2_min <= 0) counts as an edge
+_WRIST_NEAR_LOW = 0.5 * WRIST_SINGULAR_TOL  # below it both kernels surely agree
 
 
 class Ops(NamedTuple):
@@ -66,34 +73,64 @@ def wrist_centre(P, n, a, p):
             p[2] - a6 * n[2] - k * a[2])
 
 
-def arm(P, px, py, pz, A, ops):
+def arm(P, px, py, pz, A, theta1_ref, ops):
     """Joint 1 and the elbow terms of arm branch ``A``.
 
     Returns ``(theta1, c1, s1, x, y, acos C, sqrt(1 - C^2), a2 + rho C,
-    reachable)``.
+    reachable, r, edge)``; ``edge`` is True near the elbow boundary
+    (``|1 - C^2| < ELBOW_NEAR_TOL^2``, C before clipping), within a few slacks
+    of the joint-1 cylinder or within ``SHOULDER_NEAR_REL * L`` of the joint-1
+    axis, where `solve_batch` defers to the scalar kernel.
 
     Notes
     -----
     Joint 1, Eqs. 10-19 with general K1: the wrist lies at ``K1 (s1 px - c1 py) =
     D`` and ``c1 px + s1 py = -A r`` with ``D = d2 + K2 d3``, ``r^2 = px^2 + py^2
-    - D^2``, so ``theta1 = atan2(-A r py + K1 D px, -A r px - K1 D py)`` (the
-    printed Eq. 19 holds for K1 = -1 only); ``r^2 < 0`` is out of reach.
+    - D^2`` (computed as ``(hypot(px, py) - |D|)(hypot(px, py) + |D|)``), so
+    ``theta1 = atan2(-A r py + K1 D px, -A r px - K1 D py)`` (the
+    printed Eq. 19 holds for K1 = -1 only). Degenerate shoulder: when the wrist
+    centre lies within ``SHOULDER_SINGULAR_REL * L`` of the joint-1 axis (possible
+    only for ``D`` that small), theta1 is free and takes ``theta1_ref``, as
+    theta4 does at a degenerate wrist. ``r^2 < P.r2_min`` (the wrist centre
+    more than ``REACH_TOL_REL * L`` inside the cylinder) is out of reach.
     Elbow, Eqs. 33-41: the wrist in the x1 y1 plane is at ``x = c1 px + s1 py -
-    a1``, ``y = K1 (pz - d1)``; the law of cosines gives ``C = (x^2 + y^2 - a2^2
-    - rho^2) / (2 a2 rho)``, rho = sqrt(a3^2 + d4^2); ``|C| > 1 + ELBOW_TOL`` is
-    out of reach, and C is clipped to [-1, 1].
+    a1``, ``y = K1 (pz - d1)``, at distance ``w = hypot(x, y)`` from joint 2; the
+    law of cosines gives ``C = (w^2 - a2^2 - rho^2) / (2 a2 rho)``, rho =
+    sqrt(a3^2 + d4^2). A w more than ``REACH_TOL_REL * L`` outside the annulus
+    ``[|a2 - rho|, |a2 + rho|]`` is out of reach. The elbow angle is
+    ``atan2(sqrt((1 - C)(1 + C)), C)`` with ``1 - C = (|a2 + rho| - w)(|a2 + rho|
+    + w) / (2 a2 rho)`` and ``1 + C = (w - |a2 - rho|)(w + |a2 - rho|) / (2 a2
+    rho)``: products of length differences, exact to round-off of w at the
+    boundary, where ``acos(C)`` would lose half the digits (a product < 0,
+    within the slack, counts as 0).
     """
-    r2 = px * px + py * py - P.D2
-    Ar = ops.sqrt(ops.nonneg(r2)) * A
+    rxy2 = px * px + py * py
+    rxy = ops.hypot(px, py)
+    r2 = (rxy - P.absD) * (rxy + P.absD)  # rxy^2 - D^2 without cancellation
+    r = ops.sqrt(ops.nonneg(r2))
+    Ar = r * A
     th1 = ops.atan2(-Ar * py + P.K1D * px, -Ar * px - P.K1D * py)
+    if P.shoulder_free:
+        free = rxy2 < P.shoulder_sing2
+        if ops.any(free):
+            th1 = ops.where(free, theta1_ref, th1)
     c1, s1 = ops.cos(th1), ops.sin(th1)
     x = c1 * px + s1 * py - P.a1
     y = P.K1 * (pz - P.d1)
     C = (x * x + y * y - P.a2_sq - P.rho_sq) / P.two_a2_rho
-    reach = (r2 >= -REACH_TOL_M2) & (abs(C) <= _ELBOW_MAX)
+    # 1 - C and 1 + C from the distance w of the wrist centre from joint 2, as
+    # products of length differences: no cancellation at the elbow boundary
+    w = ops.hypot(x, y)
+    one_m = (P.w_sum - w) * (P.w_sum + w) / P.two_a2_rho
+    one_p = (w - P.w_dif) * (w + P.w_dif) / P.two_a2_rho
+    sin_sq = one_m * one_p
+    reach = (r2 >= P.r2_min) & (w <= P.w_max) & (w >= P.w_min)
+    edge = ((abs(sin_sq) < _ELBOW_NEAR_SQ) | (r2 < _SHOULDER_EDGE * P.r2_min)
+            | (rxy2 < P.shoulder_near2))
+    sin_c = ops.sqrt(ops.nonneg(sin_sq))
     C = ops.clip_unit(C)
-    return (th1, c1, s1, x, y, ops.acos(C), ops.sqrt(1.0 - C * C), P.a2 + P.rho * C,
-            reach)
+    return (th1, c1, s1, x, y, ops.atan2(sin_c, C), sin_c, P.a2 + P.rho * C,
+            reach, r, edge)
 
 
 def in_frame1(P, c1, s1, w):
@@ -113,22 +150,29 @@ def in_frame3(P, c23, s23, h, cross, K1_wz):
             P.k23 * (s23 * h - K1_wz * c23))
 
 
-def branch(P, x, y, acos_c, sin_c, u, AE, a1, n1, theta4_ref, ops):
+def branch(P, x, y, acos_c, sin_c, u, AE, a1, n1, refs, ops):
     """Joints 2 to 6 of one (A, E) branch.
 
     ``x .. u`` come from `arm`; ``a1`` and ``n1`` are the `in_frame1` parts of
     the approach and normal vectors. Returns
-    ``(theta2, theta3, theta4, theta5, theta6, singular, W = +1)``.
+    ``(theta2, theta3, theta4, theta5, theta6, singular, W = +1, check, near)``:
+    ``check`` is True when a label of this branch is within `LABEL_CHECK_REL`
+    of its tie (the kernel then re-evaluates the labels), ``near`` when the
+    wrist is near-degenerate (``WRIST_SINGULAR_TOL / 2 <= |sin theta5| <
+    WRIST_NEAR_TOL``, `solve_batch` defers to the scalar kernel).
 
     Notes
     -----
-    Joint 3 (Eqs. 33-41): ``theta3 = gamma - A E acos(C)``, gamma = atan2(K3 d4,
-    a3), so that ``E = A sign(K3 d4 c3 - a3 s3)`` (Eq. 7). Joint 2 (Eqs. 20-32):
-    the planar rotation taking ``(u, v) = (a2 + rho C, -K2 A E rho sqrt(1 - C^2))``
-    onto (x, y). Wrist (Eqs. 42-64, general signs: errata of Eqs. 45-46 and
+    Joint 3 (Eqs. 33-41): ``theta3 = gamma - A E acos(C)`` (``acos_c`` of `arm`),
+    gamma = atan2(K3 d4, a3), so that ``E = A sign(K3 d4 c3 - a3 s3)`` (Eq. 7).
+    Joint 2 (Eqs. 20-32): the planar rotation taking ``(u, v) = (a2 + rho C,
+    -K2 A E rho sqrt(1 - C^2))`` onto (x, y); when the wrist centre lies within
+    ``SHOULDER_SINGULAR_REL * L`` of the joint-2 axis (folded elbow of an arm
+    with ``|a2| = rho``, e.g. the Staubli TX90) theta2 is free and takes
+    ``refs[0]``. Wrist (Eqs. 42-64, general signs: errata of Eqs. 45-46 and
     53-54): the approach vector ``m = K6 R03^T a`` gives ``theta4 = atan2(K5 m_y,
     K5 m_x)`` and ``theta5 = atan2(|m_xy|, -K4 K5 m_z)`` (``sin theta5 >= 0``
-    first). When ``|m_xy| < WRIST_SINGULAR_TOL`` theta4 takes ``theta4_ref`` and
+    first). When ``|m_xy| < WRIST_SINGULAR_TOL`` theta4 takes ``refs[1]`` and
     theta5 is exactly 0 or pi. theta6 comes from n in the frame of joint 5,
     exact at a degenerate wrist. Eq. 8, ``W = sign(s . z4)`` with ``s . z4 = K5
     K6 cos theta6`` (``n . z4 = K5 sin theta6`` when that is 0), says whether
@@ -137,6 +181,10 @@ def branch(P, x, y, acos_c, sin_c, u, AE, a1, n1, theta4_ref, ops):
     th3 = P.gamma - AE * acos_c
     v = (P.neg_K2_rho * AE) * sin_c
     th2 = ops.atan2(y * u - x * v, x * u + y * v)
+    if P.elbow_free:
+        free = x * x + y * y < P.elbow_sing2
+        if ops.any(free):
+            th2 = ops.where(free, refs[0], th2)
     t23 = th2 + P.K2 * th3
     c23, s23 = ops.cos(t23), ops.sin(t23)
     mx, my, mz = in_frame3(P, c23, s23, *a1)
@@ -149,7 +197,7 @@ def branch(P, x, y, acos_c, sin_c, u, AE, a1, n1, theta4_ref, ops):
     th4 = ops.atan2(P.K5 * my, P.K5 * mx)
     th5 = ops.atan2(hyp, cos5)
     if ops.any(sing):
-        th4 = ops.where(sing, theta4_ref, th4)
+        th4 = ops.where(sing, refs[1], th4)
         th5 = ops.where(sing, ops.where(cos5 >= 0.0, 0.0, np.pi), th5)
     c4, s4, c5, s5 = ops.cos(th4), ops.sin(th4), ops.cos(th5), ops.sin(th5)
     c6 = (nx * c4 + ny * s4) * c5 + (P.K4 * nz) * s5
@@ -157,7 +205,9 @@ def branch(P, x, y, acos_c, sin_c, u, AE, a1, n1, theta4_ref, ops):
     th6 = ops.atan2(s6, c6)
     # & and | act on Python bools and on bool arrays alike
     w_pos = (P.K5K6 * c6 > 0.0) | ((c6 == 0.0) & (P.K5 * s6 > 0.0))
-    return th2, th3, th4, th5, th6, sing, w_pos
+    check = (P.rho * sin_c < P.check_m) | (abs(c6) < LABEL_CHECK_REL)
+    near = (hyp >= _WRIST_NEAR_LOW) & (hyp < WRIST_NEAR_TOL)
+    return th2, th3, th4, th5, th6, sing, w_pos, check, near
 
 
 def twin(th4, th5, th6):

@@ -23,11 +23,70 @@ BRANCHES: np.ndarray = np.array(
 BRANCHES.setflags(write=False)
 
 WRIST_SINGULAR_TOL: float = 1e-10
-"""Below this ``|sin theta5|`` the wrist is degenerate (axes 4 and 6 aligned)."""
-REACH_TOL_M2: float = 1e-18
-"""Slack [m^2] on ``R^2 - (d2 + K2 d3)^2 >= 0`` (wrist on the joint-1 cylinder)."""
-ELBOW_TOL: float = 1e-10
-"""Slack on ``|cos|`` of the elbow angle before a branch counts as out of reach."""
+"""Below this ``|sin theta5|`` the wrist is degenerate (axes 4 and 6 aligned).
+
+theta4 then takes the reference value and theta5 is set to exactly 0 or pi; the
+pose error this causes is at most ``|sin theta5|`` [rad], far inside the 1e-9
+pose guarantee, while the individual theta4 of such a pose carries no usable
+information (its round-off error is ~1e-16 / |sin theta5| rad)."""
+
+REACH_TOL_REL: float = 1e-12
+"""Slack of the two reach tests, as a fraction of the arm's length scale L.
+
+``L = sum|a| + sum|d| + |base translation| + |tool translation|`` [m]. A branch
+exists when the wrist centre is at most ``REACH_TOL_REL * L`` outside the joint-1
+cylinder (radius ``|d2 + K2 d3|``) and outside the elbow annulus (radii
+``|a2| +- sqrt(a3^2 + d4^2)``). Why this value: a pose computed by ``fk`` at an
+exactly singular q carries round-off of a few ulp of L (measured ~6e-16 L over
+the library's shoulder-singular poses, ``test_reach_slack_is_far_above_fk_round_off``
+asserts < 1e-14 L), so the slack is far above it; and a pose
+accepted inside the slack is reproduced within the slack, ~1e-12 m for a 1-2 m
+arm, far inside the 1e-9 m guarantee. The former fixed slack of 1e-18 m^2 on
+``r^2`` was below round-off: exactly singular poses were reported unreachable."""
+
+LABEL_TIE_REL: float = 1e-12
+"""Tie band of the (A, E, W) labels (one rule for `solve`, `solve_batch` and
+`configuration`).
+
+A (Eq. 6) is +1 when the reach value ``c1 px + s1 py`` of the wrist centre is
+within ``LABEL_TIE_REL * L`` [m] of 0, E (Eq. 7) is +A when ``C_b`` is, and W
+(Eq. 8) uses ``sign(K5 sin theta6)`` when ``|cos theta6| <= LABEL_TIE_REL``. Why:
+at an exactly singular q these quantities are 0 up to a few ulp (~1e-16 L), so a
+plain ``sign`` would be decided by round-off; the band is far above round-off
+and far below any genuine separation of two solutions (two solutions that close
+are the same joint vector to ~1e-12 rad)."""
+
+LABEL_CHECK_REL: float = 1e-9
+"""Kernel rows with a reach value or ``C_b`` below ``LABEL_CHECK_REL * L`` [m], or
+``|cos theta6|`` below ``LABEL_CHECK_REL``, get their label re-evaluated with the
+function of `configuration` (see ``docs/ik.md``). Far above the kernels'
+round-off (so rows outside it surely carry their label) and far below ordinary
+poses (so the check costs nothing on them)."""
+
+WRIST_NEAR_TOL: float = 1e-2
+"""``|sin theta5|`` below this (and above `WRIST_SINGULAR_TOL`): near-degenerate
+wrist. theta4 and theta6 then amplify the last-bit differences of the arm angles
+(atan2/acos of ``math`` versus numpy) by ``1 / |sin theta5|``, so `solve_batch`
+computes such poses with the scalar kernel of `solve` (bit-identical rows).
+1e-2 keeps the amplified difference of ~1e-15 rad below 1e-12 rad."""
+
+SHOULDER_SINGULAR_REL: float = 1e-12
+"""Wrist centre closer than this fraction of L to the joint-1 axis: degenerate
+shoulder (only arms with ``d2 + K2 d3`` that small reach it, e.g. ABB, KUKA).
+theta1 is then free and takes the reference (the seed's q1, else q1 = 0), as
+theta4 does at a degenerate wrist; the pose error this causes is at most the
+distance, ``1e-12 L`` [m]. An ``fk`` pose at an exactly singular q lies ~1e-16 L
+from the axis, so it is caught; beyond this theta1 follows the wrist centre."""
+
+SHOULDER_NEAR_REL: float = 1e-2
+"""Wrist centre within this fraction of L of the joint-1 axis: theta1 amplifies
+last-bit differences by ``L / distance``, so `solve_batch` computes such poses with
+the scalar kernel of `solve` (same reasoning as `WRIST_NEAR_TOL`)."""
+
+ELBOW_NEAR_TOL: float = 1e-2
+"""``sqrt(1 - C^2)`` of the elbow below this: near the elbow boundary, where acos
+amplifies last-bit differences by ``1 / sqrt(1 - C^2)``; such poses also take
+the scalar kernel in `solve_batch`. Same reasoning as `WRIST_NEAR_TOL`."""
 
 
 @dataclass(frozen=True, eq=False)
