@@ -162,6 +162,26 @@ def plot_step_responses(
     return ax
 
 
+def plot_step_curves(curves, ax=None, x_max: float | None = None,
+                     ylabel: str = "q / q_ref", **kwargs):
+    """Step responses, each on its own time grid.
+
+    ``curves`` is a sequence of ``(label, t, y)`` (t [s]); the arrays are drawn as
+    given. ``x_max`` [s] limits the visible time range only.
+    """
+    ax = _axes(ax)
+    for label, t, y in curves:
+        ax.plot(np.asarray(t, dtype=float), np.asarray(y, dtype=float), label=label,
+                **kwargs)
+    if x_max is not None:
+        ax.set_xlim(0.0, x_max)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
+
+
 def plot_joint_response(result, ax=None, label: str = "", **kwargs):
     """Position and voltage of a `JointResponse`.
 

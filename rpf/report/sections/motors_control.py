@@ -7,8 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from rpf.report import Erratum, Section, md_table
+from rpf.report import Section, md_table
 from rpf.report.sections import _motors_sim
+from rpf.report.sections import _motors_thesis as mt
 
 ORDER = 50
 TITLE = "Motors and control"
@@ -51,13 +52,13 @@ def _motor_tables(motors, printed, loads):
         )
         import control as ct
 
-        pc = np.sort_complex(ct.poles(m.position_tf(loads[j])))
-        pe = np.sort_complex(np.append(m.poles(loads[j]), 0.0))
+        pc = np.sort_complex(ct.poles(mp.position_tf(loads[j])))
+        pe = np.sort_complex(np.append(mp.poles(loads[j]), 0.0))
         err = np.max(np.abs(pc - pe) / np.maximum(np.abs(pe), 1.0))
-        p0 = m.poles()
+        p0 = mp.poles()
         prow.append(
-            [j + 1, _c(p0[0]), _c(p0[1]), float(loads[j]), _c(m.poles(loads[j])[0]),
-             _c(m.poles(loads[j])[1]), float(err)]
+            [j + 1, _c(p0[0]), _c(p0[1]), float(loads[j]), _c(mp.poles(loads[j])[0]),
+             _c(mp.poles(loads[j])[1]), float(err)]
         )
     t1 = md_table(
         _h(
@@ -79,34 +80,19 @@ def _motor_tables(motors, printed, loads):
     return t1, t2
 
 
-def _pi_tables(motors, loads):
-    from rpf.control import design_pi, thesis_pi
+def _pi_tables(motors, printed, loads):
+    from rpf.control import design_pi
 
-    th_rows, de_rows, designs, theses = [], [], [], []
+    t1, theses_p, theses = mt.thesis_pi_both(motors, printed, loads)
+    de_rows, designs = [], []
     for j, (m, load) in enumerate(zip(motors, loads, strict=True)):
-        t0, tl, d = thesis_pi(m), thesis_pi(m, load_inertia=load), design_pi(m, load)
-        theses.append(tl)
+        d = design_pi(m, load)
         designs.append(d)
-        th_rows.append(
-            [j + 1, t0.thesis_terms["K_P"], t0.thesis_terms["K_I"],
-             t0.thesis_terms["Gain"], t0.kp, t0.ki, t0.phase_margin_deg,
-             t0.gain_margin_db, tl.phase_margin_deg, tl.gain_margin_db,
-             "yes" if tl.stable else "NO", tl.overshoot_pct, tl.peak_step_voltage]
-        )
         de_rows.append(
             [j + 1, float(load), d.kp, d.ki, d.crossover, d.phase_margin_deg,
              d.gain_margin_db, d.overshoot_pct, d.settling_time, d.peak_step_voltage,
              "yes" if d.meets() else "NO"]
         )
-    t1 = md_table(
-        _h(
-            "joint|K_P (Eq. 175)|K_I (Eq. 176)|Gain (Eq. 177)|kp [V/rad]|"
-            "ki [V/(rad s)]|PM [deg]|GM [dB]|PM loaded|GM loaded|stable|"
-            "overshoot [%]|V for 1 deg step"
-        ),
-        th_rows,
-        "{:.4g}",
-    )
     t2 = md_table(
         _h(
             "joint|J_link [kg m^2]|kp [V/rad]|ki [V/(rad s)]|w_c [rad/s]|"
@@ -116,14 +102,13 @@ def _pi_tables(motors, loads):
         de_rows,
         "{:.4g}",
     )
-    return t1, t2, tuple(theses), tuple(designs)
+    return t1, t2, theses, theses_p, tuple(designs)
 
 
-def _figures(ctx, printed, loads, theses, designs, pids):
-    import control as ct
+def _figures(ctx, motors, printed, loads, theses, theses_p, designs, pids):
     import matplotlib.pyplot as plt
 
-    from rpf.control import design_pi, joint_plant, joint_response, root_loci, thesis_pi
+    from rpf.control import design_pi, joint_response, root_loci, thesis_pi
     from rpf.motor import steady_state
     from rpf.plot import motors as pm
 
@@ -166,6 +151,7 @@ def _figures(ctx, printed, loads, theses, designs, pids):
     def ref(tt):
         return SINE_AMPLITUDE_RAD * np.sin(2 * np.pi * SINE_FREQUENCY_HZ * tt)
 
+    m1 = motors[0]  # the motor of the PI tables (joint 1 = Table 6.1 as printed)
     fig, ax = plt.subplots(2, 2, figsize=(12, 6), sharex=True)
     sine = {}
     cases = (
@@ -179,99 +165,63 @@ def _figures(ctx, printed, loads, theses, designs, pids):
             pm.plot_joint_response(r, ax[:, k], label=name)
         ax[0, k].set_title(f"Fig. 6.38: motor 1, {lab}")
     figs["sine"] = ctx.save_figure(_tight(fig), "motors_fig6_38")
-    fig, ax = plt.subplots(2, 3, figsize=(15, 6))
-    for j, a in enumerate(ax.ravel()):
-        ys = {}
-        wc = designs[j].crossover
-        tt = np.linspace(0, 40 / wc, 1500)
-        for name, d in (("thesis", theses[j]), ("designed", designs[j]),
-                        ("pid", pids[j])):
-            plant = joint_plant(printed[j], d.load_inertia)
-            cl = ct.feedback(plant, d.controller()) * d.reference_controller()
-            ys[name] = ct.step_response(cl, timepts=tt).outputs
-        pm.plot_step_responses(tt, ys, a)
-        a.set_title(f"joint {j + 1} linear step, J_link = {loads[j]:.3g} kg m^2")
-    figs["steps"] = ctx.save_figure(_tight(fig), "motors_step_responses")
+    figs["steps"] = mt.save_step_figure(ctx, motors, printed, designs, pids, theses,
+                                        theses_p)
     return figs, sine
 
 
-def _errata(motors, printed) -> list[Erratum]:
-    from rpf.control.pi import thesis_gain
-    from rpf.motor import THESIS_TABLE_6_1, V_MAX_THESIS_V, thesis_efficiency_check
-    from rpf.units import RPM_PER_RAD_S
+def controllers():
+    """The motors, link inertias, controller designs and their tables.
 
-    gain_ratio = [
-        thesis_gain(m, V_MAX_THESIS_V) / thesis_gain(p, V_MAX_THESIS_V)
-        for m, p in zip(motors, printed, strict=True)
-    ]
-
-    v_kb = [m.no_load_speed() * RPM_PER_RAD_S for m in printed]
-    eff = thesis_efficiency_check(printed[0])
-    tl = [m.stall_torque_at() * abs(m.gear_ratio) for m in printed]
-    return [
-        Erratum(
-            "thesis Table 6.1, rpm row",
-            "rpm = 1798.5, 1690.1, 1591.5, 5787.5, 5305.2, 1798.5",
-            "V_max/K_b = " + ", ".join(f"{x:.1f}" for x in v_kb) + " rpm: motors "
-            "2, 3, 5 agree; rpm_4 is V/K_b of motor 6 and rpm_6 repeats rpm_1; "
-            "rpf uses V/K_b (Eq. 167)",
-        ),
-        Erratum(
-            "thesis Section 6.1, motor 1 efficiency",
-            "e = 0.6786, scaled e = 1162.3",
-            f"the scaled value is e x RPM_max = 0.6786 x {eff['rpm_max']:.1f} = "
-            f"{eff['printed_e_times_rpm_max']:.1f}; 0.6786 itself does not follow "
-            "from Table 6.1: the peak of P_out/P_in of Eqs. 164-173 with B_m is "
-            f"{eff['physical_peak_efficiency']:.3f}",
-        ),
-        Erratum(
-            "thesis Eqs. 169-170 and Table 6.1 stall torque",
-            "Slope = RPM_max / T_stall with T_stall = "
-            + ", ".join(str(x) for x in THESIS_TABLE_6_1["stall_torque_Nm"]),
-            "T_stall is joint side while RPM is motor side; Eq. 166 gives the "
-            "stall torque K_t V/R (x |G| at the joint: "
-            + ", ".join(f"{x:.0f}" for x in tl)
-            + " N m); rpf draws Eq. 166",
-        ),
-        Erratum(
-            "thesis Eq. 177",
-            "Gain = V_max/(60/2pi) (K_t/(B_m R_m) + K_t K_b)",
-            "dimensionally inconsistent (1/V s and V s mixed); evaluated as "
-            "printed. With the published wrist B_m (robot file) Gain changes by "
-            "the factors " + ", ".join(f"{r:.3g}" for r in gain_ratio) + " (joints "
-            "1-6) and the phase margin of joints 4-6 falls to a few degrees (table "
-            "above)",
-        ),
-        Erratum(
-            "thesis Eqs. 175-176",
-            "K_P = R_m, K_I = L_m",
-            "K_I/K_P = L/R puts the PI zero at -L/R (about -0.002 rad/s): the "
-            "integral action is negligible and the loop is in effect proportional",
-        ),
-        Erratum(
-            "thesis Table 6.1, back-EMF unit",
-            "K_b [Nm/A]",
-            "V s/rad (numerically equal to K_t in SI)",
-        ),
-    ]
-
-
-def build(ctx) -> Section:
+    Returns a dict: ``robot``, ``motors`` (robot file), ``printed`` (Table 6.1 as
+    printed), ``loads`` (J_link), ``theses`` / ``theses_p`` (`thesis_pi` on the robot
+    file / printed motors), ``designs`` (`design_pi`), ``pids`` (`design_pid`) and
+    the Markdown tables ``t_th``, ``t_de``, ``t_pid``.
+    """
     import rpf
     from rpf.motor import motors_of, thesis_motors
-    from rpf.plot import motors as pm
     from rpf.sim import link_inertias, path_from_poses, spline_trajectory
 
     robot = rpf.load_robot("puma560_thesis")
     motors, printed = motors_of(robot), thesis_motors()
     loads = link_inertias(robot, path_from_poses(robot).q)
-    t_mot, t_pole = _motor_tables(motors, printed, loads)
-    t_th, t_de, theses, designs = _pi_tables(motors, loads)
+    t_th, t_de, theses, theses_p, designs = _pi_tables(motors, printed, loads)
     traj = spline_trajectory(path_from_poses(robot).q)
     samples = traj.evaluate(np.linspace(0.0, traj.duration, PATH_SAMPLES))[0]
     lightest = link_inertias(robot, samples, which="min")
     t_pid, pids = _motors_sim.pid_table(motors, loads, lightest, designs)
-    figs, _ = _figures(ctx, printed, loads, theses, designs, pids)
+    return dict(robot=robot, motors=motors, printed=printed, loads=loads,
+                theses=theses, theses_p=theses_p, designs=designs, pids=pids,
+                t_th=t_th, t_de=t_de, t_pid=t_pid)
+
+
+def build(ctx) -> Section:
+    import dataclasses
+
+    from rpf.plot import motors as pm
+
+    c = controllers()
+    robot, motors, printed, loads = c["robot"], c["motors"], c["printed"], c["loads"]
+    theses, theses_p, designs, pids = (c["theses"], c["theses_p"], c["designs"],
+                                       c["pids"])
+    t_th, t_de, t_pid = c["t_th"], c["t_de"], c["t_pid"]
+    t_mot, t_pole = _motor_tables(motors, printed, loads)
+    figs, _ = _figures(ctx, motors, printed, loads, theses, theses_p, designs, pids)
+    t61, t61_differ = mt.table_6_1(robot, motors)
+    wrist = slice(3, 6)
+    pm_p = [d.phase_margin_deg for d in theses_p[wrist]]
+    pm_f = [d.phase_margin_deg for d in theses[wrist]]
+    short = [(j + 1, d.overshoot_pct, mt.curve_overshoot(j + 1, m, d))
+             for j, (m, d) in enumerate(zip(motors, theses, strict=True))]
+    short = [x for x in short if abs(x[1] - x[2]) > mt.SETTLED_BAND * 100]
+    short_txt = "" if not short else (
+        " `PIDesign.overshoot_pct` measures the step on a window of "
+        "`rpf.control.pi.STEP_WINDOW_CYCLES` / w_c, too short for the lightly damped "
+        "robot-file thesis loops of joints " + ", ".join(str(x[0]) for x in short)
+        + " (" + ", ".join(f"{x[1]:.3g} %" for x in short) + " there; "
+        + ", ".join(f"{x[2]:.3g} %" for x in short) + " once the step has settled); "
+        "this table and the figure use the settled step.")
+    j1_same = motors[0] == dataclasses.replace(printed[0], name=motors[0].name)
     robots = ("puma560_thesis",) if ctx.quick else ("puma560_thesis", "puma560")
     runs, t_sim = _motors_sim.simulations(ctx, robots)
     import matplotlib.pyplot as plt
@@ -302,22 +252,44 @@ printed / G^2, published wrist B_m); the sizing curves and root loci of Figures
 Link inertias J_link are the largest diagonal of the Pinocchio mass matrix over the
 Table 6.2 path + HOME (joint side, added to the rotor as J_link / G^2).
 
-### Table 6.1 and the sizing quantities (Eqs. 164-173, V_max = 40 V)
+### Table 6.1, printed and in the robot file
+
+Every row of Table 6.1; cells: printed / `puma560_thesis` robot file (in the printed
+unit; the file stores motor-side SI). Rows that differ: {", ".join(t61_differ) or
+"none"}.
+
+{t61}
+### Sizing quantities (Eqs. 164-173, V_max = 40 V)
+
+Columns from the robot file's motors except "printed rpm" and the last column
+(Table 6.1 as printed).
 
 {t_mot}
-![Figures 6.2-6.6]({figs["sizing1"]})
+![Figures 6.2-6.6 from Table 6.1 as printed, motor 1]({figs["sizing1"]})
 
-![Figures 6.7-6.12]({figs["sizing"]})
+*Figures 6.2-6.6 regenerated from Table 6.1 as printed (`thesis_motors()`), motor 1.*
+
+![Figures 6.7-6.12 from Table 6.1 as printed]({figs["sizing"]})
+
+*Figures 6.7-6.12 regenerated from Table 6.1 as printed, motors 1-6; the sizing table
+above gives their peak efficiency in its last column.*
 
 ### Open-loop poles (Eq. 162 closed form, checked against `control.poles`)
+
+Motors of Table 6.1 as printed (the data of the thesis's root loci below):
 
 {t_pole}
 As the thesis says, all poles are real and negative; the slow pole is mechanical,
 the fast one electrical (-R/L). Heavy links pull the mechanical pole towards 0.
 
-![Figures 6.13-6.18]({figs["rl_vel"]})
+![Figures 6.13-6.18 from Table 6.1 as printed]({figs["rl_vel"]})
 
-![Figures 6.19-6.36]({figs["rl_pos"]})
+*Figures 6.13-6.18: velocity root loci of the pole table's motors (Table 6.1 as
+printed).*
+
+![Figures 6.19-6.36 from Table 6.1 as printed]({figs["rl_pos"]})
+
+*Figures 6.19-6.36: position root loci of the same motors.*
 
 The added zero of Figures 6.21-6.36 is not given by the thesis; rpf puts it at half
 the mechanical pole, which pulls the two branches back into the left half-plane.
@@ -325,9 +297,19 @@ the mechanical pole, which pulls the two branches back into the left half-plane.
 ### PI controllers
 
 The loop is `V = C(s) (q_ref - q)`, `C = kp + ki/s`, plant `P_m(s) / |G|` (Eq. 161).
-Thesis rule (Eqs. 175-177, `thesis_pi`), margins unloaded and at J_link:
+Thesis rule (Eqs. 175-177, `thesis_pi`, gain `Gain (K_P + K_I / s)` with
+K_P = R_m, K_I = L_m) evaluated on Table 6.1 as printed and on the robot file,
+whose wrist damping B_m (joints 4-6) is the published value (see the erratum on
+Table 6.1). Cells: printed Table 6.1 / robot file; margins at J_link unless marked
+unloaded; overshoot of the linear closed loop at J_link:
 
 {t_th}
+With the thesis's own data the wrist loops (joints 4-6) have phase margins of
+{min(pm_p):.3g}-{max(pm_p):.3g} deg; the smaller published B_m raise Eq. 177's
+Gain by the factors in the Eq. 177 erratum and leave {min(pm_f):.3g}-{max(pm_f):.3g}
+deg. The small margins are thus a consequence of rpf's corrected damping, not of
+the thesis's design as printed.{short_txt}
+
 `design_pi`: specs phase margin >= 60 deg (designed with 5 deg spare), gain margin
 >= 10 dB, step overshoot <= 15 %, PI corner at w_c / 10, and no saturation for a
 1 deg step (V <= 40 V); w_c is the highest crossover meeting the phase margin, so it
@@ -349,12 +331,20 @@ measured velocity alone for a step), so steps see no derivative kick. Margins fr
 same gains at the smallest M_ii along the path (robustness to the inertia change):
 
 {t_pid}
-![linear step responses]({figs["steps"]})
+![linear step responses of the PI tables' designs]({figs["steps"]})
 
-![Figure 6.38]({figs["sine"]})
+*Linear closed-loop unit steps at J_link of exactly the designs in the tables
+above: `design_pi`, `design_pid` and `thesis_pi` on the robot file's motors, and
+`thesis_pi` on Table 6.1 as printed; each curve is computed on the time grid of
+its table's step figures, so its overshoot is the table's (the plotted arrays are
+written to `{mt.STEP_DATA}`).*
 
-Figure 6.38 is reproduced with a {SINE_AMPLITUDE_RAD} rad, {SINE_FREQUENCY_HZ} Hz
-sine (the thesis prints no amplitude), nonlinear model with the 40 V limit.
+![Figure 6.38, robot-file motor 1]({figs["sine"]})
+
+*Figure 6.38 is reproduced with the robot file's motor 1 and the joint-1 designs of
+the tables above (motor 1 is {"identical to" if j1_same else "NOT the same as"}
+Table 6.1 as printed), a {SINE_AMPLITUDE_RAD} rad, {SINE_FREQUENCY_HZ} Hz sine (the
+thesis prints no amplitude), nonlinear model with the 40 V limit.*
 
 ### Closed-loop PUMA 560 (Figure 6.46)
 
@@ -389,15 +379,16 @@ Worst joints ({dur:g} s runs of puma560_thesis):
 With plain PI the error is the acceleration error of a type-2 loop whose crossover
 the 60 deg margin keeps below the loaded mechanical pole; the nonlinear run matches
 the per-joint linear prediction (tests/test_sim.py), for `design_pid` too. The
-thesis rule tracks more tightly than `design_pi` with its higher gain but at far
-smaller margins. `design_pid` raises the crossover towards the electrical pole
-(column w_c / p_e of its table) at the same margins and cuts the error without any
-model of the arm; the per-joint motor feed-forward removes most of the rest (what
-is left is gravity and coupling, which `motor+gravity` and computed torque address).
+thesis rule (on the robot file's motors, as in the runs above) tracks more tightly
+than `design_pi` with its higher gain but at far smaller margins. `design_pid`
+raises the crossover towards the electrical pole (column w_c / p_e of its table) at
+the same margins and cuts the error without any model of the arm; the per-joint
+motor feed-forward removes most of the rest (what is left is gravity and coupling,
+which `motor+gravity` and computed torque address).
 """
     return Section(
         TITLE,
         md,
         tuple(figs.values()) + (f46, sig, en),
-        tuple(_errata(motors, printed)),
+        tuple(mt.errata(motors, printed, theses, theses_p)),
     )
