@@ -37,3 +37,27 @@ def opw_cases() -> dict:
     2048
     """
     return json.loads(_opw_cases_text())
+
+
+ROS_INDUSTRIAL_FILE: Path = _HERE / "ros_industrial.json.gz"
+
+
+def ros_industrial() -> dict:
+    """Seven ROS-Industrial URDFs and five published OPW YAMLs (a fresh copy).
+
+    From ros-industrial/fanuc (commit 8fee5e30, BSD-3-Clause, ``LICENSE-fanuc.txt``)
+    and ros-industrial/kuka_experimental (commit e78bbd15, Apache-2.0,
+    ``LICENSE-kuka_experimental.txt``), unchanged: each package's ``ROBOT.xacro``
+    expanded with the PyPI xacro package, and its ``config/`` OPW file. Each entry of
+    ``"robots"`` has ``stem``, ``repository``, ``commit``, ``package``, ``licence``,
+    ``urdf_file``, ``urdf`` (text), ``opw_file`` and ``opw_yaml`` (None without one).
+    The report's imported-robots section reads it; the tests use the same files in
+    ``tests/data/ros_industrial``.
+
+    Examples
+    --------
+    >>> len(ros_industrial()["robots"])
+    7
+    """
+    with gzip.open(ROS_INDUSTRIAL_FILE, "rt", encoding="utf-8") as fh:
+        return json.load(fh)
