@@ -6,6 +6,7 @@ Layer 1: imports only numpy and layer-0 modules.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -15,11 +16,20 @@ import numpy as np
 from rpf import _jit
 from rpf import transforms as tf
 from rpf.errors import NotRPFError, NotSphericalWristError, RobotDefinitionError
+from rpf.robot_rpf import (  # noqa: F401  (re-exported)
+    K_TOL_RAD,
+    NEAR_RPF_OFFSET_TOL_M,
+    NEAR_RPF_TWIST_TOL_RAD,
+    SPHERICAL_WRIST_TOL_M,
+    RpfClass,
+    classify,
+)
 
 K_TOL: float = 1e-9
-"""How far ``|sin alpha|`` or ``|cos alpha|`` may be from 1 for K to be +-1."""
-SPHERICAL_WRIST_TOL_M: float = 1e-12
-"""Largest |a4|, |a5|, |d5| [m] of a spherical wrist."""
+"""Former test ``| |sin alpha| - 1 | <= K_TOL`` of the K signs, kept only for
+callers that still use it; it cannot resolve twists (it accepts 0.0026 deg), so
+the classification uses the angle tolerances `K_TOL_RAD` and
+`NEAR_RPF_TWIST_TOL_RAD` of `rpf.robot_rpf`."""
 INERTIA_SYM_TOL: float = 1e-12
 """Largest asymmetry of an inertia tensor [kg m^2]."""
 INERTIA_PSD_TOL: float = 1e-12
@@ -27,8 +37,6 @@ INERTIA_PSD_TOL: float = 1e-12
 DEFAULT_LIMIT_RAD: float = np.pi
 """Joint position limit used when a description gives none: [-pi, pi]."""
 
-# Which trigonometric function of alpha_i is K_i (thesis Eq. 3).
-_K_FUNCS = (np.sin, np.cos, np.sin, np.sin, np.sin, np.cos)
 
 
 def _frozen(x, name: str, shape=None) -> np.ndarray:
@@ -302,24 +310,21 @@ class Robot:
         """Number of independent (motor) coordinates."""
         return self.n if self.coupling is None else int(self.coupling.shape[1])
 
+    @functools.cached_property
+    def _rpf_class(self) -> RpfClass:
+        coupled = self.coupling is not None
+        return classify(self.name, self.a, self.d, self.alpha, coupled)
+
     @property
     def K(self) -> tuple[int, ...]:
-        """Sign parameters K1..K6 (thesis Eq. 3); NotRPFError off the RPF class."""
-        if self.n != 6:
-            raise NotRPFError(
-                f"{self.name}: K is defined for 6 joints, this has {self.n}"
-            )
-        ks = []
-        for i, func in enumerate(_K_FUNCS):
-            value = float(func(self.alpha[i]))
-            if abs(abs(value) - 1.0) > K_TOL:
-                raise NotRPFError(
-                    f"{self.name}: K{i + 1} = {func.__name__}(alpha{i + 1}) = "
-                    f"{value:.6g} is not in {{-1, +1}} (alpha{i + 1} = "
-                    f"{np.rad2deg(self.alpha[i]):.6g} deg)"
-                )
-            ks.append(1 if value > 0 else -1)
-        return tuple(ks)
+        """Sign parameters K1..K6 (thesis Eq. 3) of the nearest RPF twists.
+
+        NotRPFError when n != 6 or a twist is beyond the near-RPF tolerance.
+        """
+        c = self._rpf_class
+        if c.K is None:
+            raise NotRPFError(c.twist_reason)
+        return c.K
 
     @property
     def kind(self) -> str:
@@ -337,24 +342,42 @@ class Robot:
 
     @property
     def is_rpf(self) -> bool:
-        """True for 6 revolute joints, every K in {-1, +1} and a spherical wrist."""
-        try:
-            _ = self.K
-        except NotRPFError:
-            return False
-        return self.has_spherical_wrist and self.coupling is None
+        """True when closed-form IK applies: exactly RPF, or near-RPF (see
+        ``is_near_rpf``)."""
+        return self._rpf_class.status != "none"
+
+    @property
+    def is_near_rpf(self) -> bool:
+        """True when the arm is within the near-RPF tolerances of an RPF arm but not
+        exactly RPF (`rpf.robot_rpf`): IK polishes the nearest RPF model's branches."""
+        return self._rpf_class.status == "near"
+
+    @property
+    def rpf_reason(self) -> str:
+        """"" for an exact RPF arm, else the failed conditions with their deviations."""
+        return self._rpf_class.reason
+
+    def nearest_rpf(self) -> Robot:
+        """The nearest exact RPF arm: twists snapped to their RPF values, a4 = a5 =
+        d5 = 0, everything else kept (``self`` when exactly RPF)."""
+        c = self._rpf_class
+        if c.status == "exact":
+            return self
+        self.check_rpf()
+        a, d = self.a.copy(), self.d.copy()
+        a[3] = a[4] = d[4] = 0.0
+        return self.replace(a=a, d=d, alpha=c.alpha)
 
     def check_rpf(self) -> None:
-        """Raise NotRPFError (or NotSphericalWristError) unless ``is_rpf``."""
-        _ = self.K  # raises with the reason
-        if not self.has_spherical_wrist:
-            raise NotSphericalWristError(
-                f"{self.name}: not a spherical wrist (a4 = {self.a[3]}, "
-                f"a5 = {self.a[4]}, "
-                f"d5 = {self.d[4]} m must be 0); use rpf.ik.solve_numeric"
-            )
-        if self.coupling is not None:
-            raise NotRPFError(f"{self.name}: coupled joints are outside the RPF model")
+        """Raise NotRPFError (NotSphericalWristError for an offset wrist) unless
+        ``is_rpf``; the message is ``rpf_reason``."""
+        c = self._rpf_class
+        if c.status != "none":
+            return
+        msg = f"{c.reason}; use rpf.ik.solve_numeric"
+        if c.twist_reason or self.coupling is not None or self.n != 6:
+            raise NotRPFError(msg)
+        raise NotSphericalWristError(msg)
 
     # --- kinematics -------------------------------------------------------------------
     @property

@@ -21,6 +21,7 @@ LAYERS = {
     "refdata": 0,
     "robot": 1,
     "robot_text": 1,
+    "robot_rpf": 1,
     "formats": 1,
     "opw": 1,
     "model": 2,
