@@ -84,9 +84,17 @@ LOOP = _swap(
         ),
         (
             _swap('<child link="link_2"/>\n    <axis', '<child link="link_2"/>\n'
-                  '    <mimic joint="joint_a1"/>\n    <axis'),
+                  '    <mimic joint="joint_a3"/>\n    <axis').replace(
+                '<child link="link_3"/>\n    <axis', '<child link="link_3"/>\n'
+                '    <mimic joint="joint_a2"/>\n    <axis', 1),
             {},
-            "joint 'joint_a2' mimics joint 'joint_a1'",
+            "joint 'joint_a2' on the chain mimics a cycle of <mimic> joints",
+        ),
+        (
+            _swap('<child link="link_2"/>\n    <axis', '<child link="link_2"/>\n'
+                  '    <mimic joint="joint_a1"/>\n    <axis'),
+            {"base_link": "link_1"},
+            "joint 'joint_a2' on the chain mimics joint 'joint_a1', which is not on",
         ),
     ],
 )
@@ -164,3 +172,19 @@ def test_from_urdf_malformed_xacro(tmp_path):
                    '<xacro:include filename="nothere.xacro"/></robot>')
     with pytest.raises(UrdfImportError, match="bad.xacro: xacro failed"):
         rpf.from_urdf(bad)
+
+
+def test_from_urdf_mimic_on_chain_becomes_coupling(rng):
+    """joint_a3 = -2 joint_a2 + 0.3 (URDF <mimic>): q = C q_actuated, same FK."""
+    text = _swap('<child link="link_3"/>\n    <axis', '<child link="link_3"/>\n'
+                 '    <mimic joint="joint_a2" multiplier="-2" offset="0.3"/>\n'
+                 '    <axis')
+    robot = rpf.from_urdf(text)
+    plain = rpf.from_urdf(KR16)
+    assert robot.n == 6 and robot.n_actuated == 5 and not robot.is_rpf
+    np.testing.assert_array_equal(robot.coupling[2], [0, -2, 0, 0, 0])
+    for qa in rng.uniform(-1, 1, (10, 5)):
+        q = robot.coupling @ qa
+        q_urdf = np.insert(qa, 2, -2 * qa[1] + 0.3)
+        np.testing.assert_allclose(robot.fk(q), plain.fk(q_urdf), atol=ATOL_FK)
+    np.testing.assert_allclose(robot.lower[2], plain.lower[2] - 0.3)

@@ -6,7 +6,8 @@ the joint stays a rotation about its origin), with joint origins, axes and inert
 origins compensated; some axes are flipped with their limits negated; fixed joints
 are inserted in front of links; a vendor base frame and a tool frame are added.
 The imported robot must give the same FK (q mapped through the flips), the same IK
-solution sets and the same mass matrix.
+solution sets, the same mass matrix and, for the coupled planar arm (``<mimic>``
+joints on the chain), the same coupling matrix.
 """
 
 from __future__ import annotations
@@ -97,7 +98,7 @@ def rewrite(text: str, rng: np.random.Generator):
         axis_el = j.find("axis")
         axis = np.array([float(v) for v in axis_el.get("xyz").split()])
         axis = G_c[:3, :3].T @ axis
-        if j.find("mimic") is None and rng.random() < 0.5:
+        if rng.random() < 0.5:
             axis = -axis
             flips[j.get("name")] = -1
             lim = j.find("limit")
@@ -105,6 +106,15 @@ def rewrite(text: str, rng: np.random.Generator):
             lim.set("lower", repr(-hi))
             lim.set("upper", repr(-lo))
         axis_el.set("xyz", " ".join(repr(float(v)) for v in axis))
+    # a flipped joint or driver reverses the sign of a <mimic> multiplier
+    for j in joints:
+        mimic = j.find("mimic")
+        if mimic is not None:
+            sign = flips.get(j.get("name"), 1) * flips.get(mimic.get("joint"), 1)
+            mult = float(mimic.get("multiplier", "1"))
+            mimic.set("multiplier", repr(sign * mult))
+            offset = float(mimic.get("offset", "0"))
+            mimic.set("offset", repr(flips.get(j.get("name"), 1) * offset))
     # extra fixed joints: a new link in front of some links
     for k, j in enumerate(list(root.findall("joint"))):
         if rng.random() < 0.4:
@@ -159,13 +169,22 @@ def _same_sets(a, b) -> bool:
 
 def _check(name, rng):
     robot = rpf.load_robot(name)
+    C = np.eye(robot.n) if robot.coupling is None else robot.coupling
     for _ in range(N_REWRITES):
         text, flips, base, tool = rewrite(rpf.to_urdf(robot), rng)
         res = import_urdf(text, tip_link="tcp")
         got = res.robot
         flip = np.array([flips.get(j, 1) for j in res.joints], dtype=float)
         assert got.n == robot.n and got.is_rpf == robot.is_rpf
-        q = rng.uniform(robot.lower, robot.upper, (N_Q, robot.n))
+        # actuated coordinates: the first joint driven by each column
+        flip_act = np.array([flip[np.flatnonzero(col)[0]] for col in C.T])
+        if robot.coupling is not None:
+            np.testing.assert_allclose(got.coupling, flip[:, None] * C * flip_act)
+        qa = rng.uniform(-1.0, 1.0, (N_Q, C.shape[1]))
+        q = qa @ C.T
+        if robot.coupling is None:
+            q = rng.uniform(robot.lower, robot.upper, (N_Q, robot.n))
+            qa = q
         np.testing.assert_allclose(
             got.fk(flip * q), base @ robot.fk(q) @ tool, atol=ATOL_FK
         )
@@ -173,9 +192,9 @@ def _check(name, rng):
             got.lower, np.where(flip > 0, robot.lower, -robot.upper)
         )
         if robot.inertials is not None:
-            M0 = rpf.dynamics.mass_matrix(robot, q[0])
-            M1 = rpf.dynamics.mass_matrix(got, flip * q[0])
-            np.testing.assert_allclose(M1 * np.outer(flip, flip), M0,
+            M0 = rpf.dynamics.mass_matrix(robot, qa[0])
+            M1 = rpf.dynamics.mass_matrix(got, flip_act * qa[0])
+            np.testing.assert_allclose(M1 * np.outer(flip_act, flip_act), M0,
                                        atol=RTOL_M * np.abs(M0).max())
         if not robot.is_rpf:
             continue
@@ -194,8 +213,4 @@ def _check(name, rng):
 
 @pytest.mark.parametrize("name", LIBRARY)
 def test_rewritten_urdf_imports_to_same_robot(name, rng):
-    robot = rpf.load_robot(name)
-    if robot.coupling is not None:
-        pytest.skip(f"{name}: coupled joints (<mimic> on the chain) are rejected by "
-                    "from_urdf, see test_urdf_import_errors.py")
     _check(name, rng)

@@ -54,6 +54,8 @@ class UrdfJoint:
     velocity: float | None
     effort: float | None
     mimic: str | None  # name of the joint it mimics
+    mimic_multiplier: float = 1.0  # value = multiplier * mimicked value + offset
+    mimic_offset: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -155,11 +157,15 @@ def _joint(source: str, el: ET.Element) -> UrdfJoint:
         if lower >= upper:
             _fail(source, lw, f"lower={lower} must be < upper={upper} [rad]")
     mimic = el.find("mimic")
-    mimic_name = None
+    mimic_name, mult, off = None, 1.0, 0.0
     if mimic is not None:
         mimic_name = mimic.get("joint")
         if not mimic_name:
             _fail(source, f"{where} <mimic>", "attribute 'joint' is missing")
+        mult = _scalar(source, f"{where} <mimic>", mimic, "multiplier")
+        off = _scalar(source, f"{where} <mimic>", mimic, "offset")
+        mult = 1.0 if mult is None else mult
+        off = 0.0 if off is None else off
     return UrdfJoint(
         name=name,
         type=jtype,
@@ -172,6 +178,8 @@ def _joint(source: str, el: ET.Element) -> UrdfJoint:
         velocity=_scalar(source, lw, limit, "velocity"),
         effort=_scalar(source, lw, limit, "effort"),
         mimic=mimic_name,
+        mimic_multiplier=mult,
+        mimic_offset=off,
     )
 
 

@@ -138,11 +138,6 @@ def _check_chain(tree: UrdfTree, path: list[str]) -> list[str]:
                 f"{where} is {j.type}; rpf imports serial chains of revolute and "
                 f"continuous joints only (choose another --base/--tip to leave it out)"
             )
-        if j.mimic is not None:
-            raise UrdfImportError(
-                f"{where} mimics joint {j.mimic!r} and lies on the chain from base "
-                f"to tip; rpf needs independent joints on the chain"
-            )
         actuated.append(jn)
     if not actuated:
         raise UrdfImportError(
@@ -150,6 +145,50 @@ def _check_chain(tree: UrdfTree, path: list[str]) -> list[str]:
             f"the tip link"
         )
     return actuated
+
+
+def _coupling(tree: UrdfTree, actuated: list[str]):
+    """Coupling matrix (n, m) of ``<mimic>`` joints on the chain, or None.
+
+    A mimic joint's rpf value is ``multiplier * q_driver``; its URDF offset goes into
+    the D-H offset and its limits, so FK stays the URDF's.
+    """
+    mimics = [jn for jn in actuated if tree.joints[jn].mimic is not None]
+    if not mimics:
+        return None
+    drivers = [jn for jn in actuated if tree.joints[jn].mimic is None]
+    C = np.zeros((len(actuated), len(drivers)))
+    for i, jn in enumerate(actuated):
+        factor, name, seen = 1.0, jn, {jn}
+        while tree.joints[name].mimic is not None:
+            factor *= tree.joints[name].mimic_multiplier
+            name = tree.joints[name].mimic
+            if name in seen or name not in actuated:
+                why = "a cycle of <mimic> joints" if name in seen else (
+                    f"joint {name!r}, which is not on the chain")
+                raise UrdfImportError(
+                    f"{tree.source}: joint {jn!r} on the chain mimics {why}; rpf "
+                    f"couples chain joints to chain joints only"
+                )
+            seen.add(name)
+        if factor == 0.0:
+            raise UrdfImportError(
+                f"{tree.source}: joint {jn!r} <mimic>: multiplier 0 locks the joint"
+            )
+        C[i, drivers.index(name)] = factor
+    return C
+
+
+def _mimic_offsets(tree: UrdfTree, actuated: list[str]) -> np.ndarray:
+    """URDF value minus rpf value of each chain joint (0 unless a mimic offset)."""
+    out = np.zeros(len(actuated))
+    for i, jn in enumerate(actuated):
+        name, factor = jn, 1.0
+        while tree.joints[name].mimic is not None:
+            out[i] += factor * tree.joints[name].mimic_offset
+            factor *= tree.joints[name].mimic_multiplier
+            name = tree.joints[name].mimic
+    return out
 
 
 def _limit(value, default):
@@ -186,6 +225,11 @@ def import_urdf(
              for j in joints]
     upper = [CONTINUOUS_LIMIT_RAD if j.type == "continuous" else j.upper
              for j in joints]
+    coupling = _coupling(tree, actuated)
+    shift = _mimic_offsets(tree, actuated)
+    lower = np.asarray(lower, dtype=float) - shift
+    upper = np.asarray(upper, dtype=float) - shift
+    theta_offset = fit.theta_offset + fit.joint_sign * shift
     bodies, side = _bodies(tree, actuated, tip)
     inertials = None
     if any(tree.links[link] is not None for body in bodies for link in body):
@@ -212,8 +256,9 @@ def import_urdf(
         a=fit.a,
         d=fit.d,
         alpha=fit.alpha,
-        theta_offset=fit.theta_offset,
+        theta_offset=theta_offset,
         joint_sign=fit.joint_sign,
+        coupling=coupling,
         lower=lower,
         upper=upper,
         velocity_limit=[_limit(j.velocity, np.inf) for j in joints],
@@ -274,8 +319,9 @@ def from_urdf(
     Raises
     ------
     UrdfImportError
-        Malformed file, loop, unknown link, no chain to the tip, a prismatic or
-        mimic joint on the chain, non-finite numbers, unresolvable ``$(find PKG)``.
+        Malformed file, loop, unknown link, no chain to the tip, a prismatic joint
+        on the chain (or a mimic of a joint off it), non-finite numbers, an
+        unresolvable ``$(find PKG)``.
 
     Examples
     --------
