@@ -315,10 +315,4 @@ def errata(motors, printed, theses, theses_p) -> list:
             "K_b [Nm/A]",
             "V s/rad (numerically equal to K_t in SI)",
         ),
-        Erratum(
-            "thesis Table 6.1, motor inertia and inductance units",
-            "Motor Inertia [Nm^2]; Motor Inductance [ohm/s]",
-            "kg m^2 (the value is G^2 J_m, the rotor inertia referred to the joint) "
-            "and H = ohm s",
-        ),
     ]

@@ -28,6 +28,79 @@ def _matrix_table(M, row_names, col_names, fmt="{:.4g}"):
     )
 
 
+MODEL_THESIS = "puma560_thesis (the thesis's model)"
+MODEL_THESIS_ARMSTRONG6 = "puma560_thesis with link 6 of Armstrong (I_zz6 = 4e-5)"
+MODEL_APPENDIX_G = "puma560 (Armstrong/Corke) + Table 6.1 armature"
+"""What each printed element is compared with (a column of the table)."""
+SIMPLIFICATIONS = ("Eq. 153 (= 0)",)
+"""Printed as the result of Armstrong's simplification rules (thesis Section 5.5)."""
+
+
+ZERO_ELEMENT: float = 1e-12
+"""An rpf element whose largest magnitude is below this [SI] is shown as zero."""
+
+
+def _rel(c) -> str:
+    scale = max(abs(c.rpf_range[0]), abs(c.rpf_range[1]))
+    return f"{c.max_abs_error / scale:.2g}" if scale > ZERO_ELEMENT else "(rpf = 0)"
+
+
+def _verdict(c, model: str) -> str:
+    """The verdict against the stated tolerance and model."""
+    from rpf.dynamics import thesis
+
+    if c.equation in SIMPLIFICATIONS:
+        return "deliberate simplification"
+    if not c.reproduced:
+        return "erratum"
+    if model == MODEL_THESIS_ARMSTRONG6:
+        return "matches Armstrong's number (other model)"
+    if model == MODEL_THESIS or c.note.startswith("reproduced"):
+        return "reproduced"  # the thesis model, or an exact structural property
+    return f"consistent within {thesis.APPENDIX_G_RTOL:.0%} (other model)"
+
+
+def _eq149_against_thesis_data(robot, q):
+    """Eq. 149 against the thesis's own model (Eq. 145 with its data)."""
+    from rpf import dynamics as D
+    from rpf.dynamics import thesis
+
+    K = robot.K
+    m6, d6 = robot.inertials[5].mass, robot.d[5]
+    printed = thesis.eq149_a16(q)
+    a16 = D.separate(robot, q)[0][:, 0, 5]
+    own = thesis.eq145_a16(q, K, m6, d6)
+    big = np.abs(own) > 0.5 * np.abs(own).max()
+    ratio = float(np.median(printed[big] / own[big]))
+    coef145 = K[0] * K[4] * m6 * d6**2 / 6
+    err = float(np.abs(printed - a16).max())
+    scale = float(np.abs(a16).max())
+    ok = err <= thesis.REPRODUCED_RTOL * max(scale, 1.0) and abs(ratio - 1) < 1e-9
+    note = (
+        f"Eq. 149 = {ratio:.4g} x Eq. 145 with the thesis data: its coefficient is "
+        f"{ratio * coef145:.3g} kg m^2 where Eq. 145 (K1 K5 m6 d6^2/6, m6 = {m6:g} kg, "
+        f"d6 = {d6:g} m) gives {coef145:.3g} kg m^2; the printed number is "
+        f"Armstrong's I_zz6 = {thesis.ARMSTRONG_IZZ6_KG_M2:g} kg m^2, not the "
+        "thesis's model"
+    )
+    return thesis.ElementCheck(
+        "a16", "Eq. 149 vs Eq. 145", (float(printed.min()), float(printed.max())),
+        (float(a16.min()), float(a16.max())), err, False, bool(ok), note)
+
+
+def _exponent_erratum() -> Erratum:
+    from rpf.dynamics import _printed
+
+    return Erratum(
+        "thesis Eqs. 150-151, leading factor",
+        "10^13",
+        f"10^{_printed.PRINTED_EXPONENT_EQ150_151}: 10^-13 x 1.028320312e9 = "
+        "m6 d6^2 / 4 of Eq. 146 (1.028e-4 kg m^2); a minus sign lost in the "
+        "superscript; rpf evaluates Eqs. 150-151 with 10^-13",
+        kind="text-extraction artefact",
+    )
+
+
 def _static_errata() -> list[Erratum]:
     return [
         Erratum(
@@ -41,11 +114,6 @@ def _static_errata() -> list[Erratum]:
             "J_m = 1.140 ... 0.193 Nm^2",
             "these are G^2 J_m referred to the joint [kg m^2] (Armstrong I_m); "
             "motor side J_m = value / G^2 (joint 1: 2.91e-4 kg m^2)",
-        ),
-        Erratum(
-            "thesis Table 6.1, B_m joints 4-6",
-            "0.000712, 0.00826, 0.00367 Nms/rad",
-            "71.2e-6, 82.6e-6, 36.7e-6 Nms/rad (Corke and Armstrong 1994)",
         ),
         Erratum("thesis Table 6.1, inductance unit", "L_m in ohm/s", "L_m in H"),
         Erratum(
@@ -168,43 +236,66 @@ def build(ctx) -> Section:
     nq = N_CHECK_STATES_QUICK if ctx.quick else N_CHECK_STATES
     q = rng.uniform(-np.pi, np.pi, (nq, 6))
     armature = np.diag(D.reflected_inertia(th))  # Table 6.1 = Armstrong's I_m
+    s55 = thesis.check_section55(th, q)
+    A_th = D.separate(th, q)[0]
+    a16_ratio = float(np.abs(A_th[:, 0, 5]).max() / A_th[:, 0, 0].min())
+    eq149 = _eq149_against_thesis_data(th, q)
     checks = (
-        thesis.check_section55(th, q)
-        + thesis.appendix_g_structure(std, q)
-        + thesis.appendix_g_numeric(std, q, armature)
+        [(c, MODEL_THESIS_ARMSTRONG6 if c.equation == "Eq. 149" else MODEL_THESIS)
+         for c in s55]
+        + [(eq149, MODEL_THESIS)]
+        + [(c, MODEL_APPENDIX_G) for c in thesis.appendix_g_structure(std, q)]
+        + [(c, MODEL_APPENDIX_G) for c in thesis.appendix_g_numeric(std, q, armature)]
     )
     rows = [
         [
             c.equation,
             c.element,
+            model,
             f"[{c.printed_range[0]:.3g}, {c.printed_range[1]:.3g}]",
             f"[{c.rpf_range[0]:.3g}, {c.rpf_range[1]:.3g}]",
             c.max_abs_error,
+            _rel(c),
             "yes" if c.depends_on_theta1 else "no",
-            "reproduced" if c.reproduced else "erratum",
+            _verdict(c, model),
             c.note,
         ]
-        for c in checks
+        for c, model in checks
     ]
     parts.append(
         f"\n### Printed elements of Section 5.5 and Appendix G\n\nEqs. 145-156 "
         "evaluated "
         f"as printed (theta_i = q_i of the thesis D-H) at {nq} random configurations "
-        "against rpf's separation of `puma560_thesis`. Appendix G is the abbreviated "
-        "model of Armstrong et al. (1986), rotor inertias included: it is compared "
-        "with `puma560` plus the Table 6.1 armature (G^2 J_m = 1.14 ... 0.193 kg m^2), "
-        "first by properties independent of the abbreviation (zero or not, theta_1 "
-        "dependence, exact identities), then element by element at Armstrong's angles "
-        "theta = q + (0, pi, pi, 0, 0, 0) (the offset that fits the Corke model), "
-        f"counted as reproduced within {thesis.APPENDIX_G_RTOL:.0%} of the element's "
-        "largest value.\n\n"
+        "against rpf's separation of `puma560_thesis` (column 'compared with'); "
+        f"'reproduced' means agreement to {thesis.REPRODUCED_RTOL:g} of the element's "
+        "largest value (absolute for elements below 1). Eq. 149 is printed "
+        "'according to the information from Armstrong et al. (1986)': it is "
+        "checked against the thesis's own model (Eq. 145 with the thesis data) and, "
+        "separately, with Armstrong's link-6 inertia substituted. Eqs. 153-156 are "
+        "printed as the result of Armstrong's simplification rules, so Eq. 153 "
+        "(a16 = 0) is a deliberate simplification, not an error: over the samples "
+        f"max |a16| is {a16_ratio:.1e} of the smallest a11.\n\n"
+        "Appendix G is not derived from the thesis's model: it is the abbreviated "
+        "model of Armstrong et al. (1986), rotor inertias included. rpf therefore "
+        "compares it with a different model of the same robot, `puma560` "
+        "(Corke's model on Armstrong's data) plus the Table 6.1 armature (G^2 J_m = "
+        "1.14 ... 0.193 kg m^2): first by properties independent of the "
+        "abbreviation (zero or not, theta_1 dependence, exact identities), judged "
+        f"to {thesis.REPRODUCED_RTOL:g}, then element by element at Armstrong's "
+        "angles theta = q + (0, pi, pi, 0, 0, 0) (the offset that fits the Corke "
+        f"model), where agreement within {thesis.APPENDIX_G_RTOL:.0%} of the "
+        "element's largest value (the abbreviation drops small terms, the two "
+        "data sets differ by a few per cent) counts as consistent, not as "
+        "reproduced; the relative error is listed for every element.\n\n"
         + md_table(
             [
                 "where",
                 "element",
+                "compared with",
                 "printed range",
                 "rpf range",
                 "max |printed - rpf|",
+                "relative to max abs rpf",
                 "printed depends on theta1",
                 "verdict",
                 "note",
@@ -218,9 +309,11 @@ def build(ctx) -> Section:
             f"thesis {c.equation}, {c.element}",
             f"range [{c.printed_range[0]:.3g}, {c.printed_range[1]:.3g}]",
             f"{c.note}; rpf range [{c.rpf_range[0]:.3g}, {c.rpf_range[1]:.3g}]",
+            kind=("deliberate simplification" if c.equation in SIMPLIFICATIONS
+                  else "error"),
         )
-        for c in checks
-        if not c.reproduced
+        for c, _ in checks
+        if not c.reproduced or c.equation in SIMPLIFICATIONS
     ]
-    errata += _static_errata()
+    errata += [_exponent_erratum()] + _static_errata()
     return Section(TITLE, "\n".join(parts), figures=(rel,), errata=tuple(errata))
