@@ -43,7 +43,8 @@ def _classification(robot) -> str:
         try:
             robot.check_rpf()
         except NotRPFError as exc:
-            reason = str(exc).removeprefix(f"{robot.name}: ")
+            reason = str(exc)
+    reason = reason.removeprefix(f"{robot.name}: ")
     head = f"not RPF (closed-form IK does not apply): {reason}" if reason else "not RPF"
     return head + (f"; K = {k}" if k else "")
 
@@ -143,7 +144,7 @@ def describe(robot) -> str:
         data_line += f" (no {' or '.join(missing)})"
     wrap = textwrap.TextWrapper(width=TEXT_WIDTH, subsequent_indent="  ")
     lines = [
-        head,
+        wrap.fill(head),
         "standard D-H: A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i), "
         "theta_i = sign_i q_i + offset_i",
         dh_table(robot),

@@ -81,8 +81,8 @@ def plot_arm(
         Mark the end point; for a Robot also draw the end frame (x red, y green,
         z blue).
     alpha, colour, label
-        Transparency, one colour overriding the URDF materials (to overlay several
-        configurations) and a legend label.
+        Transparency, one colour for the cylinders and the centre line instead of the
+        URDF materials (to overlay several configurations) and a legend label.
 
     Returns
     -------
@@ -112,7 +112,7 @@ def plot_arm(
             linewidth=0,
         )
     p = 1000.0 * geometry.joint_positions
-    ax.plot(p[:, 0], p[:, 1], p[:, 2], "k-", lw=1, label=label)
+    ax.plot(p[:, 0], p[:, 1], p[:, 2], "-", color=colour or "k", lw=1, label=label)
     lo, hi = p.min(axis=0), p.max(axis=0)
     centre, half = (lo + hi) / 2.0, max(hi - lo) / 2.0 + _MARGIN_MM
     if frames:
