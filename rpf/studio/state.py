@@ -41,14 +41,15 @@ NEAR_SINGULAR_DISTANCE_M: float = 0.02
 """Warn when the wrist centre is this close to the joint-1 axis (|C_i|, metres): a
 few centimetres of an industrial arm's reach."""
 
-ENVELOPE_STEP_DEG: float = 2.0
+ENVELOPE_STEP_DEG: float = 3.0
 """q2, q3 sampling step of the envelope drawn in the Workspace panel [deg]."""
 
-ENVELOPE_DELTA_M: float = 0.02
-"""FBP offset and grid spacing of the drawn envelope [m]: 2 cm is finer than the view
-resolves, and keeps the mesh small enough to send to the browser at once."""
+ENVELOPE_DELTA_M: float = 0.04
+"""FBP offset and grid spacing of the drawn envelope [m]. With these three steps the
+PUMA 560 mesh has about 19k vertices: small enough that software WebGL still draws
+it interactively; the envelope's exact numbers are in ``rpf.workspace``."""
 
-ENVELOPE_THETA_STEP_DEG: float = 8.0
+ENVELOPE_THETA_STEP_DEG: float = 12.0
 """Angular step of the drawn 1-2-3 envelope mesh about joint 1 [deg]."""
 
 DH_FIELDS: tuple[str, ...] = ("a_mm", "d_mm", "alpha_deg", "offset_deg", "sign")

@@ -1,0 +1,295 @@
+"""rpf studio in a real browser: Playwright driving Debian's Chromium (headless).
+
+One studio server (in-process, free port) and one browser for the whole module. The
+screenshots go to a temporary folder, or to ``$RPF_STUDIO_SHOTS`` when that is set
+(``docs/images/studio_*.png`` were made that way). WebGL renders in software
+(SwiftShader), so the 3-D checks count coloured pixels of real screenshots.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+import shutil
+import time
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rpf
+from rpf import ik
+
+sync_api = pytest.importorskip(
+    "playwright.sync_api", reason="Playwright is not installed (test extra)")
+Image = pytest.importorskip("PIL.Image", reason="Pillow is needed to read screenshots")
+
+CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium"
+                                        if Path("/usr/bin/chromium").exists() else None)
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None,
+    reason="no Chromium (apt-get install chromium; 'playwright install' cannot "
+           "download here)")
+
+CHROMIUM_ARGS = [
+    "--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
+    "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+]
+ROBOT = "puma560"
+TIMEOUT_MS = 20_000
+"""Generous wait for page updates: 2 shared cores, software WebGL."""
+
+ARM_PIXEL_FRACTION = 0.002
+"""The arm's orange links cover at least this share of the 3-D view's pixels (about
+1 % in the default view; an empty scene has none)."""
+
+
+def _fmt(v) -> str:
+    return ", ".join(f"{x:.1f}" for x in v)
+
+
+@pytest.fixture(scope="module")
+def shots(tmp_path_factory) -> Path:
+    out = os.environ.get("RPF_STUDIO_SHOTS")
+    if out:
+        Path(out).mkdir(parents=True, exist_ok=True)
+        return Path(out)
+    return tmp_path_factory.mktemp("studio_shots")
+
+
+@pytest.fixture(scope="module")
+def studio():
+    from rpf.studio import Studio, StudioState
+
+    t0 = time.perf_counter()
+    app = Studio(StudioState(ROBOT), "127.0.0.1", 0)
+    with urllib.request.urlopen(app.url, timeout=30) as resp:
+        assert resp.status == 200
+    app.startup_s = time.perf_counter() - t0
+    print(f"\nstudio start-up to a served page: {app.startup_s:.2f} s")
+    yield app
+    app.stop()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="module")
+def page(browser, studio):
+    pg = browser.new_page(viewport={"width": 1280, "height": 800})
+    pg.set_default_timeout(TIMEOUT_MS)
+    pg.goto(studio.url)
+    pg.get_by_text(studio.state.robot.name).first.wait_for()
+    yield pg
+    pg.close()
+
+
+def _tab(page, name):
+    page.get_by_role("tab", name=name).click()
+
+
+def _wait(predicate, what: str, timeout: float = TIMEOUT_MS / 1000):
+    t_end = time.monotonic() + timeout
+    while time.monotonic() < t_end:
+        if predicate():
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+VIEW_CLIP = {"x": 300, "y": 160, "width": 570, "height": 620}
+"""Part of the 1280 x 800 page with the robot: right of the software-WebGL notice and
+the axes widget, left of the GUI panel."""
+
+
+def _view_pixels(page) -> np.ndarray:
+    """RGB pixels of the 3-D view around the robot."""
+    png = page.screenshot(clip=VIEW_CLIP)
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+
+
+def _orange(img: np.ndarray) -> float:
+    """Share of pixels in the arm's link colour (URDF material rpf_link, shaded)."""
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return float(np.mean((r > 120) & (r - b > 70) & (g > 0.45 * r) & (g < 0.85 * r)))
+
+
+def _pose_text(page) -> str:
+    return page.get_by_text(re.compile(r"^xyz \[mm\]:")).first.inner_text()
+
+
+def test_page_loads(page, studio, shots):
+    for name in ("Robot", "Define", "Move", "Inverse kinematics", "Workspace", "Path"):
+        assert page.get_by_role("tab", name=name).count() == 1
+    page.get_by_text("Connected").first.wait_for()
+    assert studio.startup_s < 30  # measured and printed; 3 s is the target
+    _tab(page, "Robot")
+    page.get_by_text("K = +1 +1 -1 +1 -1 +1").first.wait_for()
+    page.screenshot(path=shots / "studio_robot.png")
+
+
+def test_3d_view_is_not_blank(page, studio):
+    time.sleep(1.0)  # let SwiftShader finish the first frames
+    img = _view_pixels(page)
+    assert img.std() > 5.0, "the 3-D view is uniform"
+    shown = _orange(img)
+    assert shown > ARM_PIXEL_FRACTION, f"arm covers only {shown:.4%} of the view"
+    studio.scene.arm.show_visual = False
+    try:
+        _wait(lambda: _orange(_view_pixels(page)) < shown / 5, "the arm to vanish")
+    finally:
+        studio.scene.arm.show_visual = True
+    _wait(lambda: _orange(_view_pixels(page)) > ARM_PIXEL_FRACTION, "the arm again")
+
+
+def test_joint_slider_changes_the_pose_readout(page, studio, shots):
+    _tab(page, "Move")
+    robot = studio.state.robot
+    q0 = studio.state.q.copy()
+    T0 = robot.fk(q0)
+    assert _pose_text(page) == f"xyz [mm]: {_fmt(1000 * T0[:3, 3])}"
+    page.get_by_role("slider").first.focus()
+    page.keyboard.press("End")  # joint 1 to its upper limit
+    q = q0.copy()
+    q[0] = robot.upper[0]
+    want = f"xyz [mm]: {_fmt(1000 * robot.fk(q)[:3, 3])}"
+    _wait(lambda: _pose_text(page) == want, f"readout {want!r}")
+    np.testing.assert_allclose(studio.state.q, np.deg2rad(np.round(np.rad2deg(q), 1)))
+    page.get_by_role("slider").first.focus()
+    page.keyboard.press("ArrowLeft")  # one 0.1 deg step down
+    q[0] = np.deg2rad(np.round(np.rad2deg(robot.upper[0]), 1) - 0.1)
+    want = f"xyz [mm]: {_fmt(1000 * robot.fk(q)[:3, 3])}"
+    _wait(lambda: _pose_text(page) == want, f"readout {want!r}")
+    page.screenshot(path=shots / "studio_move.png")
+
+
+def _branch_rows(page) -> list[list[str]]:
+    table = page.locator("table").filter(has_text="status")
+    rows = table.locator("tr").all()
+    return [[c.inner_text().strip() for c in r.locator("td").all()] for r in rows[1:]]
+
+
+def test_target_shows_the_eight_labelled_branches(page, studio, shots):
+    state = studio.state
+    robot = state.robot
+    state.set_q(np.deg2rad([20, 40, -150, 10, 30, 40]))  # a pose with all 8 branches
+    q = state.q.copy()
+    _tab(page, "Inverse kinematics")
+    page.get_by_role("button", name="Target at current pose").click()
+    _wait(lambda: len(_branch_rows(page)) == 8, "the branch table")
+    T = robot.fk(q)
+    ref = ik.solve(robot, T, q_seed=q)
+    inside = set(ik.within_limits(robot, ref).branch.tolist())
+    rows = _branch_rows(page)
+    for i, (label, status, q_text) in enumerate(rows):
+        A, E, W = ref.config[i]
+        assert label.replace("\n", " ") == f"A={A:+d} E={E:+d} W={W:+d}"
+        want = ("unreachable" if not ref.valid[i] else
+                "valid" if i in inside else "out of limits")
+        assert status.replace("\n", " ") == want
+        if ref.valid[i]:
+            assert q_text.replace("\n", " ") == _fmt(np.rad2deg(ref.q[i]))
+        ghost = studio.scene.ghost_labels[i]
+        assert ghost.visible == bool(ref.valid[i])
+        assert ghost.text.startswith(f"A={A:+d} E={E:+d} W={W:+d}")
+    assert {r[1] for r in rows} >= {"valid", "out of limits"}
+    time.sleep(1.0)
+    page.screenshot(path=shots / "studio_ik.png")
+    # clicking a valid branch puts the arm there
+    k = max(i for i in range(8) if i in inside)
+    label = rows[k][0].replace("\n", " ")
+    page.get_by_role("button", name=label).click()
+    _wait(lambda: ik.configuration(robot, state.q) == tuple(ref.config[k]),
+          f"the arm on {label}")
+    np.testing.assert_allclose(state.flange_pose(), T, atol=1e-9)
+    _tab(page, "Move")
+    want = f"xyz [mm]: {_fmt(1000 * T[:3, 3])}"
+    _wait(lambda: _pose_text(page) == want, "the readout at the target")
+
+
+def test_workspace_envelope_shown_and_hidden(page, studio):
+    _tab(page, "Workspace")
+    page.get_by_text("2-3 section at joint 1").click()
+    _wait(lambda: studio.scene.section is not None, "the 2-3 section", timeout=60)
+    sw = studio.state.workspace()
+    page.get_by_text(f"volume {sw.volume:.3f} m^3").first.wait_for()
+    page.get_by_text("2-3 section at joint 1").click()
+    _wait(lambda: studio.scene.section is None, "the section hidden")
+    # the mesh is toggled from the server side: software WebGL draws it slowly
+    studio.ws_mesh.value = True
+    assert studio.scene.envelope.visible
+    assert len(studio.scene.envelope.vertices) == len(sw.vertices)
+    studio.ws_mesh.value = False
+    assert studio.scene.envelope is None or not studio.scene.envelope.visible
+
+
+def test_invalid_dh_entry_shows_a_message_and_the_server_keeps_serving(page, studio,
+                                                                        shots):
+    _tab(page, "Define")
+    # the text box of "a [mm]" in the folder "Joint 2"
+    box = page.locator("xpath=(//label[normalize-space()='a [mm]'])[2]"
+                       "/following::input[1]")
+    box.fill("abc")
+    box.press("Enter")
+    msg = "error: joint 2 a_mm: 'abc' is not a number"
+    page.get_by_text(msg).first.wait_for()
+    page.screenshot(path=shots / "studio_define_error.png")
+    assert studio.state.robot.a[1] == rpf.load_robot(ROBOT).a[1]
+    with urllib.request.urlopen(studio.url, timeout=30) as resp:
+        assert resp.status == 200
+    box.fill("450")
+    box.press("Enter")
+    page.get_by_text("joint 2 a_mm set to 450").first.wait_for()
+    assert studio.state.robot.a[1] == pytest.approx(0.45)
+    box.fill(f"{1000 * rpf.load_robot(ROBOT).a[1]:g}")
+    box.press("Enter")
+    _wait(lambda: studio.state.robot.a[1] == pytest.approx(rpf.load_robot(ROBOT).a[1]),
+          "the original a2")
+
+
+def test_path_record_solve_and_simulate(page, studio):
+    state = studio.state
+    _tab(page, "Path")
+    for k, q_deg in enumerate(([0, 20, -100, 0, 40, 0], [30, 30, -120, 10, 30, 30])):
+        for slider, v in zip(studio.sliders, q_deg, strict=True):
+            slider.value = float(v)  # as if dragged (runs the slider callback)
+        np.testing.assert_allclose(state.q, np.deg2rad(q_deg))
+        page.get_by_role("button", name="Record current pose").click()
+        _wait(lambda k=k: len(state.path_points) == k + 1, f"point {k + 1}")
+    page.get_by_role("button", name="Solve path (IK)").click()
+    page.get_by_text("path solved: 2 of 2 points").first.wait_for()
+    page.get_by_role("button", name="Simulate closed loop").click()
+    page.get_by_text("tracking error [deg]").first.wait_for(timeout=60_000)
+    page.get_by_text("motor voltage [V]").first.wait_for()
+    r = state.sim_result
+    assert f"{r.peak_voltage.max():.3g} V" in page.get_by_text(
+        re.compile("^simulated")).first.inner_text()
+
+
+def test_browser_disconnect_and_reconnect(page, browser, studio):
+    state = studio.state
+    pose = f"xyz [mm]: {_fmt(1000 * state.flange_pose()[:3, 3])}"
+    page.close()
+    _wait(lambda: len(studio.server.get_clients()) == 0, "the client to disconnect")
+    again = browser.new_page(viewport={"width": 1280, "height": 800})
+    again.set_default_timeout(TIMEOUT_MS)
+    try:
+        again.goto(studio.url)
+        again.get_by_text(state.robot.name).first.wait_for()
+        _wait(lambda: len(studio.server.get_clients()) == 1, "the new client")
+        _tab(again, "Move")
+        assert _pose_text(again) == pose  # the session state survived
+        again.get_by_role("slider").first.focus()
+        again.keyboard.press("Home")  # joint 1 to its lower limit
+        _wait(lambda: state.q[0] == pytest.approx(
+            np.deg2rad(np.round(np.rad2deg(state.robot.lower[0]), 1))), "q1 at lower")
+    finally:
+        again.close()
