@@ -188,3 +188,19 @@ def test_from_urdf_mimic_on_chain_becomes_coupling(rng):
         q_urdf = np.insert(qa, 2, -2 * qa[1] + 0.3)
         np.testing.assert_allclose(robot.fk(q), plain.fk(q_urdf), atol=ATOL_FK)
     np.testing.assert_allclose(robot.lower[2], plain.lower[2] - 0.3)
+
+
+def test_from_urdf_several_roots_base_above_the_tip():
+    extra = _swap("<!-- END JOINTS -->", '<link name="stray"/>')
+    robot = rpf.from_urdf(extra)
+    np.testing.assert_array_equal(robot.fk(np.ones(6)),
+                                  rpf.from_urdf(KR16).fk(np.ones(6)))
+    two_roots = (
+        "<robot name='x'><link name='a'/><link name='b'/><link name='c'/>"
+        "<joint name='j' type='continuous'><parent link='a'/><child link='c'/>"
+        "</joint></robot>"
+    )
+    msg = re.escape("several root links ['a', 'b']")
+    with pytest.raises(UrdfImportError, match=msg):
+        rpf.from_urdf(two_roots)
+    assert rpf.from_urdf(two_roots, base_link="a").n == 1

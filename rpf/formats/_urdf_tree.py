@@ -279,10 +279,7 @@ def find_chain(
     """
     source = tree.source
     if base_link is None:
-        if len(tree.roots) != 1:
-            _fail(source, "<robot>", f"has several root links {tree.roots}; "
-                  "name the base link (base_link=... / --base)")
-        base_link = tree.roots[0]
+        base_link = _default_root(tree, tip_link)
     elif base_link not in tree.links:
         _fail(source, f"base link {base_link!r}", _unknown(tree, base_link))
     below = _depths(tree, base_link)
@@ -307,6 +304,24 @@ def find_chain(
         path.append(jn)
         link = tree.joints[jn].parent
     return base_link, tip_link, path[::-1]
+
+
+def _root_of(tree: UrdfTree, link: str) -> str:
+    while link in tree.parent_joint:
+        link = tree.joints[tree.parent_joint[link]].parent
+    return link
+
+
+def _default_root(tree: UrdfTree, tip_link: str | None) -> str:
+    """The single root, or the root above the (default) tip when there are several."""
+    if len(tree.roots) == 1:
+        return tree.roots[0]
+    tips = [tip_link] if tip_link is not None else list(DEFAULT_TIPS)
+    for tip in tips:
+        if tip in tree.links:
+            return _root_of(tree, tip)
+    _fail(tree.source, "<robot>", f"has several root links {tree.roots}; name the "
+          "base link (base_link=... / --base)")
 
 
 def _unknown(tree: UrdfTree, name: str) -> str:
