@@ -1,8 +1,12 @@
 """Joint torques of both PUMA 560 models along the thesis Table 6.2 path.
 
 A clamped cubic spline through points 1..9 and HOME, 1 s per segment.
+
+Usage: ``python examples/dynamics_table62_torques.py [OUT_DIR]``; the figure goes to
+OUT_DIR (created if needed), by default to a new temporary folder.
 """
 
+import sys
 import tempfile
 from pathlib import Path
 
@@ -31,6 +35,8 @@ profile = torque_profile(
 for label, tau in zip(profile.labels, profile.tau, strict=True):
     print(f"{label:16s} peak |tau| [N m]:", np.round(np.abs(tau).max(axis=0), 3))
 axes = plot_joint_torques(profile)
-out = Path(tempfile.gettempdir()) / "rpf_dynamics_table62_torques.png"
+out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else tempfile.mkdtemp(prefix="rpf_"))
+out_dir.mkdir(parents=True, exist_ok=True)
+out = out_dir / "dynamics_table62_torques.png"
 axes[0].figure.savefig(out, dpi=80)
 print("figure:", out)
