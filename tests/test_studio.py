@@ -365,3 +365,42 @@ def test_cli_serves_prints_url_and_stops_on_interrupt():
             proc.kill()
             raise
     assert proc.returncode == 0, proc.stderr.read()
+
+
+# --- the viser app without a browser --------------------------------------------------
+def test_app_switches_between_kinds_of_robots(tmp_path):
+    """The GUI rebuilds for a Fanuc arm, a coupled 3-motor arm and a 7-joint arm."""
+    pytest.importorskip("viser", reason="viser is not installed (extra 'studio')")
+    from rpf.studio import Studio
+
+    app = Studio(StudioState("puma560"), "127.0.0.1", 0)
+    try:
+        assert len(app.sliders) == 6 and app.sim_button.visible
+        seven = rpf.Robot.from_dh(
+            "seven", a=[0, 0.4, 0.3, 0, 0, 0, 0], d=[0.3, 0, 0, 0.2, 0, 0.1, 0],
+            alpha=np.deg2rad([90, 0, 0, 90, -90, 90, 0]), source="a 7-joint test arm")
+        path = rpf.save(seven, tmp_path / "seven.toml")
+        for source, n_sliders in (("fanuc_m16ib_20", 6),
+                                  ("planar_redundant_proposed", 3), (str(path), 7)):
+            app.pick.value = source if not source.endswith(".toml") else app.pick.value
+            if source.endswith(".toml"):
+                app.file.value = source
+                app._open(app.file.value)
+            assert app.state.robot.n_actuated == n_sliders, app.state.message
+            assert len(app.sliders) == n_sliders
+            assert len(app.dh_fields) == app.state.robot.n
+            app.sliders[0].value = 10.0  # runs the callback: state and readout follow
+            assert app.state.q[0] == pytest.approx(np.deg2rad(10.0))
+            xyz = 1000 * app.state.flange_pose()[:3, 3]
+            assert ", ".join(f"{x:.1f}" for x in xyz) in app.pose_md.content
+            app._target_from_arm()
+            if app.state.robot.is_rpf:
+                assert app.ik_md.content.count("| A=") == 8
+            else:
+                assert "no target" in app.ik_md.content
+                assert app.state.message.startswith("IK:")
+            assert app.sim_button.visible == app.state.can_simulate
+        app._open("no_such_robot")
+        assert "cannot open" in app.status.content
+    finally:
+        app.stop()

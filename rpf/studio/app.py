@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 import rpf
+from rpf.studio.app_path import PathTab
 from rpf.studio.scene import Scene
 from rpf.studio.state import ALPHA_CHOICES_DEG, StudioState
 
@@ -26,7 +27,7 @@ def _fmt_vec(v, digits: int = 1) -> str:
     return ", ".join(f"{x:.{digits}f}" for x in v)
 
 
-class Studio:
+class Studio(PathTab):
     """A running studio server.
 
     Parameters
@@ -119,25 +120,7 @@ class Studio:
             self.ws_mesh.on_update(lambda _e: self._workspace())
             self.ws_sec.on_update(lambda _e: self._workspace())
             self.ws_md = gui.add_markdown("")
-        with self.tab["Path"]:
-            gui.add_button("Record current pose").on_click(
-                lambda _e: self._path(self.state.record_point))
-            self.path_md = gui.add_markdown("no points")
-            self.pt_index = gui.add_number("Point #", 1, min=1, step=1)
-            self.pt_xyz = gui.add_vector3("Point xyz [mm]", (0.0, 0.0, 0.0), step=1.0)
-            self.pt_rpy = gui.add_vector3("Point rpy [deg]", (0.0, 0.0, 0.0), step=1.0)
-            gui.add_button("Apply to point").on_click(lambda _e: self._path(
-                self.state.edit_point, int(self.pt_index.value) - 1,
-                self.pt_xyz.value, self.pt_rpy.value))
-            gui.add_button("Delete point").on_click(lambda _e: self._path(
-                self.state.remove_point, int(self.pt_index.value) - 1))
-            gui.add_button("Solve path (IK)").on_click(
-                lambda _e: self._path(self.state.solve_path))
-            gui.add_button("Play").on_click(lambda _e: self._play())
-            self.sim_button = gui.add_button("Simulate closed loop")
-            self.sim_button.on_click(lambda _e: self._simulate())
-            self.sim_md = gui.add_markdown("")
-            self.plots: list = []
+        self._build_path_tab()
 
     # --- robot-dependent widgets ------------------------------------------------------
     def _build_robot(self) -> None:
@@ -331,82 +314,6 @@ class Studio:
             except ValueError as exc:
                 st.message = f"workspace: {exc}"
             self._show_status()
-
-    def _path(self, func, *args) -> None:
-        self._act(func, *args)
-        with self.lock:
-            self._show_path()
-
-    def _show_path(self) -> None:
-        st = self.state
-        rows = st.path_rows()
-        if not rows:
-            self.path_md.content = "no points"
-            return
-        sol = st.path_solution
-        lines = ["| # | xyz [mm] | rpy [deg] | IK |", "|---|---|---|---|"]
-        for k, (xyz, rpy) in enumerate(rows):
-            ik = "-"
-            if sol is not None:
-                ik = ("unreachable" if not sol.valid[k] else
-                      f"A={sol.config[k][0]:+d} E={sol.config[k][1]:+d} "
-                      f"W={sol.config[k][2]:+d}" + (" jump" if sol.jump[k] else ""))
-            lines.append(f"| {k + 1} | {_fmt_vec(xyz)} | {_fmt_vec(rpy)} | {ik} |")
-        self.path_md.content = "\n".join(lines)
-
-    def _play(self) -> None:
-        from rpf.studio.path import PLAY_RATE_HZ
-
-        with self.lock:
-            try:
-                frames = self.state.play_frames()
-            except ValueError as exc:
-                self.state.message = f"path: {exc}"
-                self._show_status()
-                return
-
-        def run():
-            self._playing.set()
-            for q in frames:
-                if not self._playing.is_set():
-                    return
-                with self.lock:
-                    self.state.set_q(q)
-                    self.scene.show_arm(self.state.q)
-                time.sleep(1.0 / PLAY_RATE_HZ)
-            with self.lock:
-                self._set_sliders()
-                self._refresh()
-
-        threading.Thread(target=run, daemon=True).start()
-
-    def _simulate(self) -> None:
-        from viser import uplot
-
-        with self.lock:
-            self.sim_md.content = "simulating ..."
-            ok = self.state.simulate_path()
-            self._show_status()
-            for p in self.plots:
-                p.remove()
-            self.plots = []
-            if not ok:
-                self.sim_md.content = ""
-                return
-            r = self.state.sim_result
-            self.sim_md.content = self.state.message
-            t = r.t.astype(np.float64)
-            n = r.error.shape[1]
-            palette = ("#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0")
-            series = (uplot.Series(label="t [s]"), *[
-                uplot.Series(label=f"joint {j + 1}", stroke=palette[j % 6], width=1)
-                for j in range(n)])
-            with self.tab["Path"]:
-                for title, data in (("tracking error [deg]", np.rad2deg(r.error)),
-                                    ("motor voltage [V]", r.voltage)):
-                    self.plots.append(self.server.gui.add_uplot(
-                        (t, *[data[:, j] for j in range(n)]), series, title=title,
-                        aspect=1.6))
 
     def _export(self, client, label) -> None:
         with self.lock:

@@ -271,8 +271,9 @@ class StudioState(PathMixin):
         if not self.robot.is_rpf:
             from rpf.jacobian import jacobian
 
+            # Pinocchio's model of a coupled arm has the motor coordinates
             _, w, _, smin = singularity.measures(
-                jacobian(self.robot, self.q_full, frame="local"))
+                jacobian(self.robot, self.q, frame="local"))
             return {"manipulability": float(w), "sigma_min": float(smin),
                     "kinds": (), "warning": ""}
         rep = singularity.analyze(self.robot, self.q_full)
