@@ -95,7 +95,7 @@ def simulations(ctx, robots):
         traj = spline_trajectory(path_from_poses(robot).q)
         loops = {c: controllers_for(robot, c, traj.points)
                  for c in dict.fromkeys(c for c, _ in cases)}
-        for ctrl, ff in cases:
+        for ctrl, ff in ctx.progress(cases, desc=f"simulating {name}"):
             res = simulate(robot, designs=loops[ctrl], trajectory=traj,
                            feedforward=ff, duration=dur)
             runs[(name, ctrl, ff)] = res

@@ -162,7 +162,7 @@ def build(ctx) -> Section:
     n_cfg = 10 if ctx.quick else 50
     step_deg, delta = (1.0, 0.01) if ctx.quick else (0.5, 0.005)
     md = []
-    rows, worst = _jacobian_part(robots, rng, n_cfg)
+    rows, worst = _jacobian_part(ctx.progress(robots, desc="Jacobians"), rng, n_cfg)
     md.append(
         "### RPFJM (thesis Eqs. 72-76, Appendix A) against Pinocchio\n\n"
         f"`rpf.jacobian.rpfjm` evaluates Appendix A term by term (generalised by K, "
@@ -252,7 +252,7 @@ def build(ctx) -> Section:
               "about 5 deg; shown for the wrist centre): it is the integrated "
               "volume times sin(step)/step (the chords) to within 1e-3.\n\n")
     wrows = []
-    for name in FIGURE_ROBOTS:
+    for name in ctx.progress(FIGURE_ROBOTS, desc="envelopes"):
         robot = load_robot(name)
         fig = plt.figure(figsize=(12, 5))
         ax1, ax2 = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2, projection="3d")
