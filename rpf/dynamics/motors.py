@@ -32,7 +32,14 @@ import numpy as np
 import pinocchio as pin
 
 from rpf.dynamics._models import Ctx, armature_ctx, batch_size, ctx_of, joint_array
-from rpf.dynamics.rigid import _batch, _Gravity, inverse_dynamics, symmetrised
+from rpf.dynamics.rigid import (
+    _batch,
+    _Gravity,
+    has_mimic,
+    in_parallel,
+    inverse_dynamics,
+    symmetrised,
+)
 from rpf.errors import RobotDefinitionError
 from rpf.robot import Robot
 
@@ -175,7 +182,8 @@ def _armature_setup(robot):
 
 def _fd_row(ctx: Ctx, q, qd, tau, A_hat=None):
     if A_hat is None:
-        return pin.aba(ctx.model, ctx.data, q, qd, tau).copy()
+        # the WORLD convention of abaInParallel, so that batches equal rows exactly
+        return pin.aba(ctx.model, ctx.data, q, qd, tau, pin.Convention.WORLD).copy()
     M = symmetrised(pin.crba(ctx.model, ctx.data, q))
     if A_hat is not False:
         M = M + A_hat
@@ -237,9 +245,15 @@ def forward_dynamics(
     if gravity is None:
         if q.shape == qd.shape == tau.shape == (n,):
             return row(ctx, q, qd, tau)
-        return _batch(ctx, row, q, qd, tau, names=names)
+        out = None
+        if A_hat is None and not has_mimic(ctx):  # aba applies: the batch call
+            out = in_parallel(ctx, pin.abaInParallel, (q, qd, tau), names)
+        return _batch(ctx, row, q, qd, tau, names=names) if out is None else out
     with _Gravity(ctx.model, gravity):
-        return _batch(ctx, row, q, qd, tau, names=names)
+        out = None
+        if A_hat is None and not has_mimic(ctx):
+            out = in_parallel(ctx, pin.abaInParallel, (q, qd, tau), names, fresh=True)
+        return _batch(ctx, row, q, qd, tau, names=names) if out is None else out
 
 
 def motor_inverse_dynamics(robot, q, qd, qdd, *, gravity=None) -> np.ndarray:

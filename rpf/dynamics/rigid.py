@@ -9,6 +9,7 @@ is the base frame of every library robot), unless ``gravity`` is set.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 
 import numpy as np
@@ -27,6 +28,8 @@ from rpf.model import build_model
 
 GRAVITY_M_S2: float = 9.81
 """Magnitude of the default gravity [m/s^2] (Pinocchio's default, thesis Eq. 108)."""
+_ID_NAMES = ("q", "qd", "qdd")
+_NO_GRAVITY = contextlib.nullcontext()
 
 
 def _batch(ctx: Ctx, fn, *arrays, names=("q", "qd", "qdd")):
@@ -44,6 +47,42 @@ def _batch(ctx: Ctx, fn, *arrays, names=("q", "qd", "qdd")):
         return np.empty((0, *sample.shape))
     arrs = [np.broadcast_to(a, (N, ctx.n)) for a in arrs]
     return np.stack([fn(ctx, *rows) for rows in zip(*arrs, strict=True)])
+
+
+def in_parallel(ctx: Ctx, algo, arrays, names, fresh: bool = False):
+    """Rows (N, n) of a Pinocchio ``*InParallel`` call on one thread, or None.
+
+    ``arrays`` are checked joint arrays ((n,) ones broadcast); None when none is
+    a batch (the caller's one-state path) or the batch is empty. The model pool
+    is cached on the context, except for a raw model (which its owner may change)
+    or when ``fresh`` (a temporary gravity is set on the model): a new pool then
+    copies the model as it is now.
+    """
+    N = batch_size(arrays, names)
+    if not N:
+        return None
+    n = ctx.n
+    if fresh or ctx.robot is None:
+        pool = pin.ModelPool(ctx.model, 1)
+    else:
+        pool = ctx.variants.get("pool")
+        if pool is None:
+            pool = ctx.variants["pool"] = pin.ModelPool(ctx.model, 1)
+    # (N, n) C-ordered rows are (n, N) column-major matrices: no copy for Eigen
+    cols = [np.ascontiguousarray(np.broadcast_to(a, (N, n))).T for a in arrays]
+    out = np.empty((n, N), order="F")
+    algo(1, pool, *cols, out)
+    return out.T
+
+
+def has_mimic(ctx: Ctx) -> bool:
+    """True for a model with mimic joints (``aba`` raises on it and
+    ``abaInParallel`` crashes)."""
+    flag = ctx.variants.get("has_mimic")
+    if flag is None:
+        flag = ctx.variants["has_mimic"] = any(
+            "Mimic" in j.shortname() for j in ctx.model.joints)
+    return flag
 
 
 class _Gravity:
@@ -117,7 +156,8 @@ def inverse_dynamics(
             qdd, n, "qdd")
         if q.shape == qd.shape == qdd.shape == (n,):  # the hot path: one state
             return pin.rnea(ctx.model, ctx.data, q, qd, qdd).copy()
-        return _batch(ctx, _id_row, q, qd, qdd)
+        out = in_parallel(ctx, pin.rneaInParallel, (q, qd, qdd), _ID_NAMES)
+        return _batch(ctx, _id_row, q, qd, qdd) if out is None else out
     if payload is not None:
         ctx = payload_ctx(ctx, payload)
     if wrench is not None:
@@ -128,6 +168,14 @@ def inverse_dynamics(
     def row(c, a, b, e):
         return _id_row(c, a, b, e, wrench)
 
+    if wrench is None:
+        arrs = [joint_array(a, ctx.n, nm) for a, nm in zip((q, qd, qdd), _ID_NAMES,
+                                                           strict=True)]
+        with _Gravity(ctx.model, gravity) if gravity is not None else _NO_GRAVITY:
+            out = in_parallel(ctx, pin.rneaInParallel, arrs, _ID_NAMES,
+                              fresh=gravity is not None)
+            if out is not None:
+                return out
     if gravity is None:
         return _batch(ctx, row, q, qd, qdd)
     with _Gravity(ctx.model, gravity):
@@ -147,6 +195,18 @@ def _tril(n: int):
     return np.tril_indices(n, -1)
 
 
+def _mass_rows(ctx: Ctx, q: np.ndarray) -> np.ndarray:
+    """`_mass_row` of every row of a checked (N, n) q (Pinocchio has no parallel
+    CRBA): the loop only calls ``crba``, the mirroring is one vectorised step."""
+    model, data = ctx.model, ctx.data
+    out = np.empty((q.shape[0], ctx.n, ctx.n))
+    for k in range(q.shape[0]):
+        out[k] = pin.crba(model, data, q[k])
+    il = _tril(ctx.n)
+    out[:, il[0], il[1]] = out[:, il[1], il[0]]
+    return out
+
+
 def _mass_row(ctx: Ctx, q) -> np.ndarray:
     # crba fills the upper triangle (Pinocchio's convention); mirror it
     return symmetrised(pin.crba(ctx.model, ctx.data, q))
@@ -164,7 +224,7 @@ def mass_matrix(robot, q, *, payload: Payload | None = None) -> np.ndarray:
     q = joint_array(q, ctx.n, "q")
     if q.ndim == 1:
         return _mass_row(ctx, q)
-    return _batch(ctx, _mass_row, q)
+    return _mass_rows(ctx, q)
 
 
 def _grav_row(ctx: Ctx, q) -> np.ndarray:
@@ -178,13 +238,18 @@ def gravity_torque(
     ctx = ctx_of(robot)
     if payload is not None:
         ctx = payload_ctx(ctx, payload)
+    q = joint_array(q, ctx.n, "q")
     if gravity is None:
-        q = joint_array(q, ctx.n, "q")
         if q.ndim == 1:
             return _grav_row(ctx, q)
-        return _batch(ctx, _grav_row, q)
+        # rnea(q, 0, 0) is computeGeneralizedGravity (the tests check it)
+        out = in_parallel(ctx, pin.rneaInParallel, (q, ctx.zero, ctx.zero),
+                          _ID_NAMES)
+        return _batch(ctx, _grav_row, q) if out is None else out
     with _Gravity(ctx.model, gravity):
-        return _batch(ctx, _grav_row, q)
+        out = in_parallel(ctx, pin.rneaInParallel, (q, ctx.zero, ctx.zero),
+                          _ID_NAMES, fresh=True)
+        return _batch(ctx, _grav_row, q) if out is None else out
 
 
 def _nle_row(ctx: Ctx, q, qd) -> np.ndarray:
