@@ -204,3 +204,13 @@ def test_from_urdf_several_roots_base_above_the_tip():
     with pytest.raises(UrdfImportError, match=msg):
         rpf.from_urdf(two_roots)
     assert rpf.from_urdf(two_roots, base_link="a").n == 1
+
+
+def test_from_urdf_zero_zero_limits_warn_and_get_continuous_range():
+    from rpf.formats.urdf_import import JointLimitWarning
+
+    text = _swap('lower="-2.705260340591211" upper="0.6108652381980153"',
+                 'lower="0" upper="0"')
+    with pytest.warns(JointLimitWarning, match="joint_a2"):
+        robot = rpf.from_urdf(text)
+    assert robot.lower[1] == -np.pi and robot.upper[1] == np.pi

@@ -154,8 +154,10 @@ def _joint(source: str, el: ET.Element) -> UrdfJoint:
             _fail(source, where, "a revolute joint needs <limit lower upper>")
         lower = 0.0 if lower is None else lower
         upper = 0.0 if upper is None else upper
-        if lower >= upper:
+        if lower > upper:
             _fail(source, lw, f"lower={lower} must be < upper={upper} [rad]")
+        if lower == upper:  # exporters write 0, 0 for "no limit": the caller decides
+            lower = upper = None
     mimic = el.find("mimic")
     mimic_name, mult, off = None, 1.0, 0.0
     if mimic is not None:

@@ -35,6 +35,7 @@ branch has one representative within the limits."""
 
 __all__ = [
     "CONTINUOUS_LIMIT_RAD",
+    "JointLimitWarning",
     "SideBranchWarning",
     "UrdfImport",
     "UrdfImportError",
@@ -45,6 +46,10 @@ __all__ = [
 
 class SideBranchWarning(UserWarning):
     """Links hang off the chain through movable joints; their masses are left out."""
+
+
+class JointLimitWarning(UserWarning):
+    """A revolute ``<limit>`` has lower = upper; the joint gets the continuous range."""
 
 
 @dataclass(frozen=True)
@@ -221,10 +226,19 @@ def import_urdf(
     fit = _dh_fit.fit_dh(np.array(points), np.array(dirs), poses[tip])
     n = len(actuated)
     joints = [tree.joints[jn] for jn in actuated]
-    lower = [-CONTINUOUS_LIMIT_RAD if j.type == "continuous" else j.lower
-             for j in joints]
-    upper = [CONTINUOUS_LIMIT_RAD if j.type == "continuous" else j.upper
-             for j in joints]
+    free = [j.type == "continuous" or j.lower is None for j in joints]
+    lower = [-CONTINUOUS_LIMIT_RAD if f else j.lower for f, j in zip(free, joints,
+                                                                        strict=True)]
+    upper = [CONTINUOUS_LIMIT_RAD if f else j.upper for f, j in zip(free, joints,
+                                                                       strict=True)]
+    unlimited = [j.name for j in joints if j.type == "revolute" and j.lower is None]
+    if unlimited:
+        warnings.warn(
+            f"{label}: revolute joints {unlimited} have lower = upper in <limit> "
+            f"(an exporter's 'no limit'); they get +-{CONTINUOUS_LIMIT_RAD:.6g} rad",
+            JointLimitWarning,
+            stacklevel=3,
+        )
     coupling = _coupling(tree, actuated)
     shift = _mimic_offsets(tree, actuated)
     lower = np.asarray(lower, dtype=float) - shift
@@ -313,8 +327,10 @@ def from_urdf(
     Robot
         q = the URDF joint values (order, sign, zero), so ``robot.fk(q)`` is the
         URDF pose of ``tip_link`` in ``base_link`` [m]; limits from ``<limit>``
-        (continuous joints: +-``CONTINUOUS_LIMIT_RAD``; velocity/effort 0 or absent:
-        inf); inertials in the D-H frames when the chain has ``<inertial>`` elements.
+        (continuous joints, and revolute ones with lower = upper, with a
+        ``JointLimitWarning``: +-``CONTINUOUS_LIMIT_RAD``; velocity/effort 0 or
+        absent: inf); inertials in the D-H frames when the chain has ``<inertial>``
+        elements.
 
     Raises
     ------
