@@ -55,7 +55,8 @@ class Erratum:
     where: str  # e.g. "thesis Appendix A, J11"
     printed: str  # what the seed says
     correct: str  # what rpf implements, with the evidence
-    kind: str = "error"  # or "deliberate simplification", "text-extraction artefact"
+    # "error", "deliberate simplification" or "probable text-extraction artefact"
+    kind: str = "error"
 
 
 @dataclass(frozen=True)
