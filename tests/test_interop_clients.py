@@ -43,10 +43,13 @@ def _check_dynamics(res, name):
 
 
 def test_dynamic_robots_are_the_consistent_ones():
-    """The dynamics acceptance covers every robot with consistent inertials."""
-    assert DYNAMIC == ["planar_redundant_conventional", "planar_redundant_proposed",
-                       "puma560_thesis"]
-    assert COUPLED == ["planar_redundant_proposed"]
+    """The dynamics checks cover the robots with inertials except the Armstrong
+    PUMA 560, whose link 3 no physical body can have."""
+    with_inertials = [n for n in NAMES if rpf.load_robot(n).inertials is not None]
+    assert set(DYNAMIC) == set(with_inertials) - {"puma560"}
+    assert {"planar_redundant_conventional", "planar_redundant_proposed",
+            "puma560_thesis"} <= set(DYNAMIC)
+    assert "planar_redundant_proposed" in COUPLED
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -69,13 +69,16 @@ def test_urdf_pinocchio_inertias_equal_file(name):
     model, _ = build_model(robot, mimic=False)
     for i, body in enumerate(robot.inertials):
         # Pinocchio expresses body i in the joint frame, D-H frame i is
-        # Tz(d) Tx(a) Rx(alpha) away from it; fixed links fold into the moving body.
+        # Tz(d) Tx(a) Rx(alpha) away from it (after Rx(pi) for a joint of sign -1,
+        # written as axis +z); fixed links fold into the moving body.
         A = matrix_from_dh(robot.a[i], robot.d[i], robot.alpha[i], 0.0)
+        if robot.joint_sign[i] < 0:
+            A = np.diag([1.0, -1.0, -1.0, 1.0]) @ A
         inertia = body.inertia
         if i == 0 and not is_consistent(inertia):
             # link 1 turns about z_0 only: the URDF carries the consistent tensor
             # with the same moment about that axis (rpf.formats._inertia)
-            axis = A[:3, :3].T @ [0.0, 0.0, 1.0]
+            axis = matrix_from_dh(0.0, 0.0, robot.alpha[0], 0.0)[:3, :3].T[:, 2]
             inertia = float(axis @ inertia @ axis) * np.eye(3)
         expected = pin.SE3(A[:3, :3], A[:3, 3]).act(
             pin.Inertia(body.mass, body.com, inertia)

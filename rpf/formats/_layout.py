@@ -1,9 +1,11 @@
 """Body layout shared by the URDF, MJCF and SRDF writers (layer 1).
 
 One moving body ``body{i}`` per joint. Its frame B_i is D-H frame i-1 turned by joint
-i: ``B_i = F_{i-1} Rz(offset_i + sign_i q_i)``, so joint i's origin in body i-1 is
-``D_{i-1} Rz(offset_i)`` with ``D_k = Tz(d_k) Tx(a_k) Rx(alpha_k)`` (``D_0`` = I,
-body 0 = ``base_link`` = D-H frame 0), and D-H frame i is ``B_i D_i``. No massless
+i: ``B_i = F_{i-1} Rz(offset_i + sign_i q_i) P_i``, so joint i's origin in body i-1
+is ``P_{i-1} D_{i-1} Rz(offset_i) P_i`` with ``D_k = Tz(d_k) Tx(a_k) Rx(alpha_k)``
+(``D_0`` = I, body 0 = ``base_link`` = D-H frame 0), the axis is always ``0 0 1``
+and D-H frame i is ``B_i P_i D_i``. ``P_i`` is the identity for sign +1 and
+``Rx(pi)`` for sign -1 (``Rz(-q) Rx(pi) = Rx(pi) Rz(q)``). No massless
 link sits between two movable joints, which the Robotics Toolbox's ``rne`` and
 MuJoCo's importer need. The D-H frames ``link{i}``, ``flange`` and ``tool0`` are
 fixed, massless children.
@@ -42,6 +44,10 @@ NOMINAL_MASS_KG: float = 1e-3
 placeholder (1 g) so that simulators load the file; not data, not for dynamics."""
 NOMINAL_INERTIA_KG_M2: float = 1e-8
 """Principal moments of the nominal body (a 1 g cube of about 1 cm)."""
+
+
+FLIP: np.ndarray = np.diag([1.0, -1.0, -1.0, 1.0])
+"""``Rx(pi)``: the body-frame turn that makes a joint of sign -1 an axis +z joint."""
 
 
 @dataclass
@@ -224,13 +230,21 @@ def layout(robot: Robot) -> Layout:
     n = robot.n
     r = _radius(robot)
     bodies = []
+    flip_prev = np.eye(4)
     for i in range(n):
+        # a joint with sign -1 is written as axis +z of a body frame turned half a
+        # turn about x (Rx(pi) Rz(q) = Rz(-q) Rx(pi)): some clients (the Robotics
+        # Toolbox's rne and inertia) ignore the sign of a "0 0 -1" axis
+        flip = FLIP if robot.joint_sign[i] < 0 else np.eye(4)
         D_prev = _dh_step(robot, i - 1) if i > 0 else np.eye(4)
-        origin = D_prev @ _rz(robot.theta_offset[i])
+        origin = flip_prev @ D_prev @ _rz(robot.theta_offset[i]) @ flip
         D = _dh_step(robot, i)
-        body = Body(i + 1, origin, float(robot.joint_sign[i]), D)
+        body = Body(i + 1, origin, 1.0, flip @ D)
         _inertial(robot, body, D)
-        segs = _segments(robot, i)
+        body.com = flip[:3, :3] @ body.com
+        body.inertia = flip[:3, :3] @ body.inertia @ flip[:3, :3].T
+        R_flip = flip[:3, :3]
+        segs = [(R_flip @ p0, R_flip @ p1) for p0, p1 in _segments(robot, i)]
         for p0, p1 in segs:
             body.visual.append((p0, p1, r, "rpf_link"))
         body.visual.append((np.array([0, 0, -1.5 * r]), np.array([0, 0, 1.5 * r]),
@@ -241,6 +255,7 @@ def layout(robot: Robot) -> Layout:
             if cut is not None:
                 body.collision.append(cut)
         bodies.append(body)
+        flip_prev = flip
     out = Layout(robot, r, bodies)
     _drop_overlaps(out)
     return out

@@ -263,6 +263,9 @@ def pybullet_urdf(robot, client, directory) -> Result:
 
     res = Result()
     path = urdf_file(robot, directory)
+    # a fresh world per robot: bodies removed from a long-lived client were seen to
+    # leave state behind that changed a later robot's mass matrix
+    p.resetSimulation(physicsClientId=client)
     p.setGravity(*GRAVITY, physicsClientId=client)
     flags = (p.URDF_USE_INERTIA_FROM_FILE | p.URDF_USE_SELF_COLLISION
              | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT)
