@@ -214,3 +214,18 @@ def test_from_urdf_zero_zero_limits_warn_and_get_continuous_range():
     with pytest.warns(JointLimitWarning, match="joint_a2"):
         robot = rpf.from_urdf(text)
     assert robot.lower[1] == -np.pi and robot.upper[1] == np.pi
+
+
+def test_from_urdf_rounded_angle_is_reported(rng):
+    """rpy 1.5708 instead of pi/2 tilts axis 3 by 3.7e-6 rad against axis 2."""
+    from rpf.formats.urdf_import import IllConditionedWarning
+
+    text = _swap('<origin rpy="0 0 0" xyz="0.68 0 0"/>',
+                 '<origin rpy="0 0 1.5708" xyz="0.68 0 0"/>')
+    text = text.replace('<axis xyz="0 1 0"/>\n    <limit effort="0" lower="-2.268',
+                        '<axis xyz="-1 0 0"/>\n    <limit effort="0" lower="-2.268', 1)
+    with pytest.warns(IllConditionedWarning, match="nearly but not exactly parallel"):
+        res = import_urdf(text)
+    failed = [c for c in res.checks if not c.ok]
+    assert failed and failed[0].condition.startswith("axes 2 and 3 parallel")
+    assert failed[0].deviation == pytest.approx(np.rad2deg(1.5708 - np.pi / 2), rel=1e-6)

@@ -10,8 +10,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rpf.robot import K_TOL, SPHERICAL_WRIST_TOL_M, Robot
+from rpf.robot import SPHERICAL_WRIST_TOL_M, Robot
 
+ANGLE_TOL_RAD: float = 1e-9
+"""Largest angle [rad] between two axes and exact perpendicular/parallel for the check
+to hold: an exact-RPF tolerance, far tighter than ``K_TOL`` on sin/cos (about 4.5e-5
+rad), so that a file's rounded angles (1.5708 for pi/2) show up as deviations."""
 ROUND_OFF_RAD: float = 1e-15
 """Angle deviations below this [rad] are shown as 0 (cos(pi/2) round-off)."""
 # (joint index i, "perpendicular" or "parallel") for axes i and i + 1 (thesis Eq. 3)
@@ -56,18 +60,17 @@ def rpf_checks(robot: Robot) -> list[RpfCheck]:
         alpha = float(robot.alpha[i - 1])
         if kind == "perpendicular":
             dev = abs(np.arcsin(np.clip(abs(np.cos(alpha)), 0.0, 1.0)))
-            trig = abs(np.sin(alpha))
         else:
             dev = abs(np.arcsin(np.clip(abs(np.sin(alpha)), 0.0, 1.0)))
-            trig = abs(np.cos(alpha))
-        dev = 0.0 if dev < ROUND_OFF_RAD else dev
+        dev = 0.0 if dev < ROUND_OFF_RAD else float(dev)
+        ok = dev <= ANGLE_TOL_RAD
         out.append(
             RpfCheck(
                 f"axes {i} and {i + 1} {kind} (alpha{i} = "
                 f"{np.rad2deg(alpha):.6g} deg)",
                 float(np.rad2deg(dev)),
                 "deg",
-                abs(trig - 1.0) <= K_TOL,
+                ok,
             )
         )
     if robot.n >= 6:

@@ -29,12 +29,16 @@ from rpf.formats._urdf_tree import (
 )
 from rpf.robot import Robot
 
+ILL_CONDITIONED_FACTOR: float = 100.0
+"""A D-H length longer than this times the chain's size is reported as ill-conditioned
+(nearly parallel axes whose common normal lies far away)."""
 CONTINUOUS_LIMIT_RAD: float = np.pi
 """Position limits [-pi, pi] of a ``continuous`` joint: every angle once, so each IK
 branch has one representative within the limits."""
 
 __all__ = [
     "CONTINUOUS_LIMIT_RAD",
+    "IllConditionedWarning",
     "JointLimitWarning",
     "SideBranchWarning",
     "UrdfImport",
@@ -46,6 +50,10 @@ __all__ = [
 
 class SideBranchWarning(UserWarning):
     """Links hang off the chain through movable joints; their masses are left out."""
+
+
+class IllConditionedWarning(UserWarning):
+    """Nearly parallel axes put a common normal far away: huge D-H lengths."""
 
 
 class JointLimitWarning(UserWarning):
@@ -196,6 +204,24 @@ def _mimic_offsets(tree: UrdfTree, actuated: list[str]) -> np.ndarray:
     return out
 
 
+def _check_conditioning(fit, points, T_tip, label, names) -> None:
+    size = max(float(np.linalg.norm(np.vstack([points, T_tip[:3, 3]]), axis=1).max()),
+               1e-3)
+    for i in range(len(names)):
+        length = max(abs(fit.a[i]), abs(fit.d[i]))
+        if length > ILL_CONDITIONED_FACTOR * size:
+            warnings.warn(
+                f"{label}: D-H row {i + 1} (joint {names[i]!r}) has a length of "
+                f"{length:.3g} m for a chain of {size:.3g} m: neighbouring axes are "
+                f"nearly but not exactly parallel (rounded angles in the file, e.g. "
+                f"1.5708 for pi/2?), so their common normal lies far away; FK stays "
+                f"exact, the closed-form IK does not apply",
+                IllConditionedWarning,
+                stacklevel=4,
+            )
+            return
+
+
 def _limit(value, default):
     return default if value is None or not np.isfinite(value) or value <= 0 else value
 
@@ -224,6 +250,7 @@ def import_urdf(
         points.append(T[:3, 3])
         dirs.append(T[:3, :3] @ j.axis)
     fit = _dh_fit.fit_dh(np.array(points), np.array(dirs), poses[tip])
+    _check_conditioning(fit, np.array(points), poses[tip], label, actuated)
     n = len(actuated)
     joints = [tree.joints[jn] for jn in actuated]
     free = [j.type == "continuous" or j.lower is None for j in joints]
