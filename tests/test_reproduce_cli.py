@@ -128,7 +128,7 @@ def test_only_unknown_section_lists_the_valid_names(tmp_path, capsys):
 def test_out_under_sys_is_rejected_before_work(capsys):
     rc = main(["reproduce", "--out", "/sys/rpf_report_test", "--quick"])
     _, err = capsys.readouterr()
-    _assert_user_error(rc, err, "/sys/rpf_report_test", "not writable")
+    _assert_user_error(rc, err, "/sys/rpf_report_test")
 
 
 def test_out_an_existing_file_is_rejected(tmp_path, capsys):
@@ -136,7 +136,8 @@ def test_out_an_existing_file_is_rejected(tmp_path, capsys):
     f.write_text("keep me")
     rc = main(["reproduce", "--out", str(f), "--quick", "--only", "dynamics"])
     _, err = capsys.readouterr()
-    _assert_user_error(rc, err, str(f), "existing file")
+    _assert_user_error(rc, err, str(f))
+    assert re.search("file", err.split(str(f))[1])  # says why: it is a file
     assert f.read_text() == "keep me"
 
 
@@ -145,6 +146,16 @@ def test_out_with_unreplaceable_report_file(tmp_path, capsys):
     rc = main(["reproduce", "--out", str(tmp_path), "--quick", "--only", "dynamics"])
     _, err = capsys.readouterr()
     _assert_user_error(rc, err, "report.html", "cannot be replaced")
+
+
+def test_library_out_checks_name_the_reason(tmp_path):
+    f = tmp_path / "a_file"
+    f.write_text("x")
+    with pytest.raises(ReportInputError, match="is an existing file"):
+        report.prepare_out_dir(f)
+    with pytest.raises(ReportInputError, match="not writable"):
+        report.prepare_out_dir("/sys/rpf_report_test")
+    assert report.prepare_out_dir(tmp_path / "new" / "deep").is_dir()
 
 
 def test_library_reproduce_raises_before_work(tmp_path):

@@ -12,8 +12,12 @@ import sys
 
 
 def _cmd_reproduce(args) -> int:
+    from rpf.cli import _common
     from rpf.report import ReportSectionError, reproduce
 
+    check = getattr(_common, "check_writable", None)  # the shared CLI check
+    if check is not None:
+        check(args.out, "-o/--out", directory=True)
     try:
         path = reproduce(
             args.out, quick=args.quick, only=args.only, progress=not args.quiet
