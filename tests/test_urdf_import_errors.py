@@ -228,4 +228,5 @@ def test_from_urdf_rounded_angle_is_reported(rng):
         res = import_urdf(text)
     failed = [c for c in res.checks if not c.ok]
     assert failed and failed[0].condition.startswith("axes 2 and 3 parallel")
-    assert failed[0].deviation == pytest.approx(np.rad2deg(1.5708 - np.pi / 2), rel=1e-6)
+    tilt_deg = np.rad2deg(1.5708 - np.pi / 2)
+    assert failed[0].deviation == pytest.approx(tilt_deg, rel=1e-6)
