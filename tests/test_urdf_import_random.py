@@ -12,6 +12,7 @@ joints on the chain), the same coupling matrix.
 
 from __future__ import annotations
 
+import tomllib
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -19,6 +20,8 @@ import pytest
 
 import rpf
 from rpf import transforms as tf
+from rpf.formats.toml_read import robot_from_dict
+from rpf.formats.toml_write import dumps
 from rpf.formats.urdf_import import import_urdf
 
 ATOL_FK = 1e-9
@@ -191,6 +194,9 @@ def _check(name, rng):
         np.testing.assert_array_equal(
             got.lower, np.where(flip > 0, robot.lower, -robot.upper)
         )
+        # the imported robot (vendor base and tool) survives a robot file
+        again = robot_from_dict(tomllib.loads(dumps(got)), "rewritten")
+        np.testing.assert_allclose(again.fk(flip * q), got.fk(flip * q), atol=ATOL_FK)
         if robot.inertials is not None:
             M0 = rpf.dynamics.mass_matrix(robot, qa[0])
             M1 = rpf.dynamics.mass_matrix(got, flip_act * qa[0])
