@@ -4,7 +4,8 @@
      Layout: body{i} is the moving body of joint{i} (mass and collision geometry);
      link{i} is D-H frame i, fixed to body{i} (link0 = base_link), flange = D-H frame
      ${n}, tool0 = flange @ tool; these frames carry no mass. Joint values are the rpf q
-     (theta_dh = sign q + offset).
+     (theta_dh = sign q + offset); every axis is 0 0 1, a joint of sign -1 turns its
+     body frame half a turn about x instead.
      Limits: ${limits_note}
      Inertials: ${inertials_note} -->
 <robot name="${name}">

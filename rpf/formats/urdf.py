@@ -162,15 +162,36 @@ def _limit_value(x: float) -> str:
     return _num(x if np.isfinite(x) else UNKNOWN_LIMIT)
 
 
+def limits_known(robot: Robot) -> tuple[bool, bool]:
+    """(every velocity limit known, every effort limit known)."""
+    return (bool(np.isfinite(robot.velocity_limit).all()),
+            bool(np.isfinite(robot.effort_limit).all()))
+
+
+def limits_text(robot: Robot) -> str:
+    """One sentence on the velocity and effort limits, e.g. for ``rpf show``.
+
+    Examples
+    --------
+    >>> from rpf import load_robot
+    >>> limits_text(load_robot("abb_irb1400"))
+    'velocity limits: unknown; effort limits: unknown.'
+    """
+    def one(values, unit, scale, label):
+        if not np.isfinite(values).any():
+            return f"{label}: unknown"
+        cells = [f"{x * scale:.4g}" if np.isfinite(x) else "unknown" for x in values]
+        return f"{label} [{unit}]: {', '.join(cells)}"
+
+    return (one(robot.velocity_limit, "deg/s", 180.0 / np.pi, "velocity limits")
+            + "; " + one(robot.effort_limit, "N m", 1.0, "effort limits") + ".")
+
+
 def _notes(robot: Robot, lay: Layout) -> tuple[str, str, str]:
-    unknown = [i + 1 for i in range(robot.n) if not (
-        np.isfinite(robot.velocity_limit[i]) and np.isfinite(robot.effort_limit[i]))]
-    if unknown:
-        limits = (f"effort/velocity of joints {unknown} are unknown (no datasheet "
-                  f"value): written as {UNKNOWN_LIMIT} (URDF needs a number), "
-                  "which is no limit, not as a placeholder limit.")
-    else:
-        limits = "effort and velocity of every joint from the robot file."
+    limits = limits_text(robot) + (
+        f" An unknown one is written as {UNKNOWN_LIMIT} (URDF needs a number), which "
+        "means no limit given, not a placeholder limit."
+        if limits_known(robot) != (True, True) else "")
     if robot.inertials is None:
         inertials = ("the robot file has no inertial data: each body carries a "
                      f"nominal {lay.bodies[0].mass} kg placeholder so that "
@@ -221,10 +242,13 @@ def to_urdf(robot: Robot) -> str:
             k, mult = mimic[i]
             tag = (f'\n    <mimic joint="joint{k + 1}" multiplier="{_num(mult)}"'
                    ' offset="0.0"/>')
+        unknown = [label for label, x in (("effort", robot.effort_limit[i]),
+                                          ("velocity", robot.velocity_limit[i]))
+                   if not np.isfinite(x)]
         comment = ""
-        if not (np.isfinite(robot.velocity_limit[i])
-                and np.isfinite(robot.effort_limit[i])):
-            comment = "\n    <!-- effort/velocity unknown: 0 means no limit given -->"
+        if unknown:
+            comment = (f"\n    <!-- {' and '.join(unknown)} unknown: "
+                       f"{UNKNOWN_LIMIT} means no limit given -->")
         parts.append(_template("revolute_joint.xml").substitute(
             name=f"joint{i + 1}",
             comment=comment,
