@@ -59,7 +59,7 @@ def test_cli_import_xacro_with_package_path(tmp_path, capsys):
         (["import", str(DATA / "urdf" / "kr16_2.urdf"), "--tip", "nope"],
          "tip link 'nope'"),
         (["import", str(DATA / "urdf" / "kr16_2.urdf"), "-o", "/no/such/dir/x.toml"],
-         "does not exist"),
+         "/no/such/dir/x.toml"),
         (["opw", str(DATA / "urdf" / "lbr_iiwa_14_r820.urdf")], "no OPW form"),
         (["opw", "abb_irb1400", "--tip", "tool0"], "apply to .urdf/.xacro"),
     ],
@@ -83,3 +83,11 @@ def test_cli_opw_prints_published_parameters(capsys, tmp_path):
         assert abs(mine[key] - pub[key]) < 1e-12
     assert main(["opw", "kuka_kr16_2"]) == 0
     assert "deg(-90.0)" in capsys.readouterr().out
+
+
+def test_cli_import_out_dash_prints_the_robot_file(capsys):
+    import tomllib
+
+    assert main(["import", str(DATA / "urdf" / "m10ia.urdf"), "-o", "-"]) == 0
+    data = tomllib.loads(capsys.readouterr().out)
+    assert data["name"] == "fanuc_m10ia" and len(data["joint"]) == 6

@@ -33,7 +33,8 @@ def register(subparsers) -> None:
     _add_chain_arguments(p)
     p.add_argument("--name", help="robot name (default: the URDF <robot name>)")
     p.add_argument("-o", "--out", metavar="PATH",
-                   help="write the robot file here (e.g. robots/NAME.toml)")
+                   help="write the robot file here (e.g. robots/NAME.toml; '-': "
+                   "print it instead of the summary)")
     p.add_argument("-q", "--quiet", action="store_true",
                    help="print nothing but errors")
     p.set_defaults(func=_cmd_import)
@@ -97,6 +98,11 @@ def _cmd_import(args) -> int:
     res = import_urdf(args.file, base_link=args.base, tip_link=args.tip,
                       name=args.name, package_paths=args.package_path)
     robot = res.robot
+    if out is not None and str(out) == "-":
+        from rpf.formats.toml_write import dumps
+
+        print(dumps(robot), end="")
+        return 0
     if out is not None:
         save(robot, out)
     if args.quiet:
@@ -147,7 +153,7 @@ def _cmd_opw(args) -> int:
 
         robot = load_robot(args.robot)
     text = opw.to_yaml(robot)
-    if out is not None:
+    if out is not None and str(out) != "-":
         out.write_text(text, encoding="utf-8")
     print(text, end="")
     return 0
