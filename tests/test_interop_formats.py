@@ -39,7 +39,8 @@ def test_load_warns_on_inconsistent_inertia(tmp_path):
     text = robot_path("puma560").read_text(encoding="utf-8")
     path = tmp_path / "armstrong.toml"
     path.write_text(text, encoding="utf-8")
-    with pytest.warns(_inertia.InertiaWarning, match=r"armstrong\.toml.*link 1.*link 3"):
+    with pytest.warns(_inertia.InertiaWarning,
+                      match=r"armstrong\.toml.*link 1.*link 3"):
         load_file(path)
     with warnings.catch_warnings():
         warnings.simplefilter("error", _inertia.InertiaWarning)
