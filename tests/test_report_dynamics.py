@@ -6,7 +6,8 @@ import pytest
 
 from rpf.report.sections import dynamics as sec
 
-ERRATUM_KINDS = {"error", "deliberate simplification", "text-extraction artefact"}
+ERRATUM_KINDS = {"error", "deliberate simplification",
+                 "probable text-extraction artefact"}
 
 
 @pytest.fixture(scope="module")
@@ -54,5 +55,6 @@ def test_eq153_is_a_deliberate_simplification(built):
     assert rows["Eq. 153 (= 0)"][8] == "deliberate simplification"
     kinds = {e.where: e.kind for e in built.errata}
     assert kinds["thesis Eq. 153 (= 0), a16"] == "deliberate simplification"
-    assert kinds["thesis Eqs. 150-151, leading factor"] == "text-extraction artefact"
+    assert (kinds["thesis Eqs. 150-151, leading factor"]
+            == "probable text-extraction artefact")
     assert all(k in ERRATUM_KINDS for k in kinds.values())

@@ -9,7 +9,8 @@ import rpf
 from rpf.report.sections import _motors_thesis as mt
 from rpf.report.sections import motors_control
 
-ERRATUM_KINDS = {"error", "deliberate simplification", "text-extraction artefact"}
+ERRATUM_KINDS = {"error", "deliberate simplification",
+                 "probable text-extraction artefact"}
 
 
 def md_tables(markdown: str) -> list[tuple[list[str], list[list[str]]]]:

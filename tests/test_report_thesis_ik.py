@@ -16,7 +16,8 @@ from rpf.report.sections import _thesis_ik_data as data
 
 DATA = Path(__file__).parent / "data" / "thesis_arcmate120il_ik.json"
 SEED_DIR = Path(__file__).resolve().parents[2] / "shared" / "seeds"
-ERRATUM_KINDS = {"error", "deliberate simplification", "text-extraction artefact"}
+ERRATUM_KINDS = {"error", "deliberate simplification",
+                 "probable text-extraction artefact"}
 
 
 @pytest.fixture(scope="module")

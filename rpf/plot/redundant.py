@@ -76,6 +76,28 @@ def plot_redundant_trajectory(traj, ax=None):
     return ax
 
 
+def plot_redundant_motion(traj, motor: int = 1, axes=None, label: str = ""):
+    """Angle, velocity and acceleration of one motor over time (Figures 17-19).
+
+    ``traj`` is a ``MotorTrajectory``; ``axes`` three axes (a new figure when
+    omitted); returns the axes.
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(3, 1, figsize=(5.0, 6.5), sharex=True)
+    k = motor - 1
+    for ax, y, unit in zip(axes, (traj.q[:, k], traj.qd[:, k], traj.qdd[:, k]),
+                           ("rad", "rad/s", "rad/s^2"), strict=True):
+        ax.plot(traj.t, y, label=label or f"theta{motor}")
+        ax.set_ylabel(f"[{unit}]")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(f"theta{motor}: angle, velocity, acceleration ({traj.name})")
+    axes[-1].set_xlabel("t [s]")
+    axes[0].legend(fontsize=7)
+    return axes
+
+
 def plot_redundant_workspace(ws, ax=None, *, resolution: int = 400):
     """Section of a ``PlanarWorkspace`` in the (h, z) half plane.
 

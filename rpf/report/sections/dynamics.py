@@ -97,7 +97,7 @@ def _exponent_erratum() -> Erratum:
         f"10^{_printed.PRINTED_EXPONENT_EQ150_151}: 10^-13 x 1.028320312e9 = "
         "m6 d6^2 / 4 of Eq. 146 (1.028e-4 kg m^2); a minus sign lost in the "
         "superscript; rpf evaluates Eqs. 150-151 with 10^-13",
-        kind="text-extraction artefact",
+        kind="probable text-extraction artefact",
     )
 
 

@@ -274,6 +274,11 @@ def build(ctx) -> Section:
         fig_no = 6 if name == "abb_irb1400" else 7
         md.append(f"![2-3 and 1-2-3 envelopes of the {robot.name} (wrist centre), "
                   f"cf. thesis Figure 4.{fig_no}]({rel})\n\n")
+    md.append("Thesis Figure 4.1 (the 2-3 envelope of an ABB IRB 6400-24, drawn with "
+              "the Workspace 4 software) is not regenerated: the thesis prints "
+              "neither the D-H parameters nor the joint limits of that robot, and "
+              "rpf's library has no file for it; the same construction is shown "
+              "above for the thesis's two example arms (Figures 4.6 and 4.7).\n\n")
     md.append(md_table(["robot", "point", "area [m^2]", "area sampled [m^2]",
                         "volume [m^3]", "mesh volume [m^3]", "Hausdorff [mm]",
                         "resolution [mm]",

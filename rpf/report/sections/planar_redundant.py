@@ -43,8 +43,10 @@ ERRATA = (
             "J_w1^T I_1 J_w1 and J_w5^T I_5 J_w5 (Eq. A1)"),
     Erratum("Yahya 2012, Eq. A27", "V = (V_1, V_2, V_3, V_3, V_5, V_5), "
             "V_i(theta, theta-double-dot)", "(V_1, ..., V_6), V_i(theta, theta-dot)"),
-    Erratum("Yahya 2012, Eq. A14 label and case 2 Eq. (13)", "(A44); case 2 theta_1 "
-            "numbered (13) like case 1 theta_3", "(A14); (14), (15)"),
+    Erratum("Yahya 2012, Eq. A14 label", "(A44)", "(A14), between (A13) and (A15)",
+            kind="probable text-extraction artefact"),
+    Erratum("Yahya 2012, case 2 Eq. (13)", "case 2 theta_1 numbered (13) like case 1 "
+            "theta_3", "(14), (15)"),
     Erratum("Yahya 2012, case 2",
             "theta_3(t) not printed; no time span for either case",
             "rpf uses theta_3 = 0.1 e^(0.6 t), t in [0, 5] s (case 2) and t in "
@@ -52,6 +54,37 @@ ERRATA = (
     Erratum("Yahya 2012, Figure 16 text", "\"the power that the third motor should "
             "balance\"", "the torque (the figure and the text around it show torques)"),
 )
+
+
+def _figures_17_19(ctx, traj) -> tuple[str, str]:
+    """Paper Figures 17-19: the planned (estimated) motion of motors 1-3, case 2."""
+    import matplotlib.pyplot as plt
+
+    from rpf.plot.redundant import plot_redundant_motion
+
+    fig, axes = plt.subplots(3, 3, figsize=(13, 7.5), sharex=True)
+    for k in range(3):
+        plot_redundant_motion(traj, k + 1, axes[:, k], label="estimated (rpf)")
+        axes[0, k].set_title(f"Figure {17 + k}: theta{k + 1}")
+    fig.tight_layout()
+    path = ctx.save_figure(fig, "redundant_case2_fig17_19_motion")
+    rows = [[f"theta{k + 1}", f"Figure {17 + k}", traj.q[0, k], traj.q[-1, k],
+             traj.qd[0, k], traj.qd[-1, k], traj.qdd[0, k], traj.qdd[-1, k]]
+            for k in range(3)]
+    text = (
+        f"**Paper Figures 17-19** (case 2): angle, velocity and acceleration of "
+        f"the three motors, plotted from the same samples as the torques below "
+        f"(t = {traj.t[0]:.3g} .. {traj.t[-1]:.3g} s):\n\n"
+        + md_table(["motor", "paper", "angle at start [rad]", "at end [rad]",
+                    "velocity at start [rad/s]", "at end [rad/s]",
+                    "acceleration at start [rad/s^2]", "at end [rad/s^2]"], rows,
+                   fmt="{:.4g}")
+        + f"\n![Paper Figures 17-19: planned motion of motors 1-3]({path})\n\n"
+        "*Only the estimated (white) curves of Figures 17-19 are regenerated; the "
+        "measured (red) curves are the authors' experimental data, which the "
+        "paper does not give.*\n"
+    )
+    return text, path
 
 
 def _errata_evidence(rng) -> list[list]:
@@ -207,6 +240,9 @@ def build(ctx) -> Section:
         if case == 2:
             parts.append("theta1 = e^(0.7t)/25, theta2 = e^(0.5t)/3 as printed; "
                          "theta3 = 0.1 e^(0.6t) is rpf's choice (not printed).\n")
+            text, path = _figures_17_19(ctx, cmp.trajectory)
+            parts.append(text)
+            figures.append(path)
         else:
             parts.append("theta1 = -0.5 cos 4t, theta2 = 1 - cos 2t, "
                          "theta3 = 3 - 4 cos t (Eqs. 11-13), one period.\n")

@@ -76,6 +76,64 @@ def _classification(robot) -> str:
     return f"K = ({ks}); kind: **{robot.kind}**"
 
 
+def _table_2_1(ctx, available) -> tuple[str, str, list[Erratum]]:
+    """Thesis Table 2.1 per manufacturer, its library robots, and Figure 2.4."""
+    import matplotlib.pyplot as plt
+
+    from rpf.plot.seeds import plot_type_counts
+    from rpf.report.sections import _thesis_table21 as t21
+
+    rows, names = [], []
+    for maker, robots in t21.TABLE_2_1.items():
+        names += robots
+        inlib = []
+        for r in robots:
+            for stem in t21.LIBRARY_FILES.get(r, ()):
+                if stem in available:
+                    robot = load_robot(stem)
+                    inlib.append(f"{r} (`{stem}`: {_classification(robot)})")
+        rows.append([maker, len(robots), len(set(robots)), "; ".join(inlib)])
+    total, distinct = len(names), len(set(names))
+    rows.append(["total", total, distinct, ""])
+    others = t21.PRINTED_TOTAL - t21.PRINTED_PUMA_FANUC
+    fig, ax = plt.subplots(figsize=(5.0, 3.5))
+    plot_type_counts({"PUMA or Fanuc type (6R)": t21.PRINTED_PUMA_FANUC,
+                      "other": others}, ax,
+                     title="Figure 2.4: PUMA-Fanuc type robots vs others")
+    path = ctx.save_figure(fig, "thesis_fig2_04_types")
+    dup = sorted({n for n in names if names.count(n) > 1})
+    text = (
+        "### Thesis Table 2.1 and Figure 2.4\n\n"
+        f"Table 2.1 as printed, per manufacturer ({len(t21.TABLE_2_1)} manufacturers; "
+        f"the text says {t21.PRINTED_MANUFACTURERS}); the robots that rpf's library "
+        "models are classified by rpf from their robot files:\n\n"
+        + md_table(["manufacturer", "robots listed", "distinct names",
+                    "in rpf's library (rpf's classification)"], rows)
+        + f"\nThe table lists {total} names ({distinct} distinct"
+        + (f"; listed twice: {', '.join(dup)}" if dup else "")
+        + f"), the text {t21.PRINTED_TOTAL}. The thesis marks each robot's type by "
+        "typeface (bold PUMA, underlined Fanuc, italic other), which the available "
+        "text of the thesis does not carry, so the per-robot classification and its "
+        f"count of {t21.PRINTED_PUMA_FANUC} PUMA or Fanuc robots cannot be "
+        "recomputed; Figure 2.4 is redrawn from the printed counts "
+        f"({t21.PRINTED_PUMA_FANUC} of {t21.PRINTED_TOTAL}, others = "
+        f"{t21.PRINTED_TOTAL} - {t21.PRINTED_PUMA_FANUC} = {others}).\n\n"
+        f"![Figure 2.4 redrawn from the printed counts of Section 2.3]({path})\n\n"
+        "*Figure 2.4 redrawn from the counts printed in Section 2.3 (not from "
+        "Table 2.1, whose typefaces are not available).*\n"
+    )
+    errata = []
+    if total != t21.PRINTED_TOTAL:
+        errata.append(Erratum(
+            "thesis Section 2.3 vs Table 2.1",
+            f"{t21.PRINTED_TOTAL} robots",
+            f"the available text of Table 2.1 lists {total} names ({distinct} "
+            "distinct): rows probably lost when the table was extracted, or a "
+            "miscount",
+            kind="probable text-extraction artefact"))
+    return text, path, errata
+
+
 def build(ctx) -> Section:
     import matplotlib.pyplot as plt
 
@@ -137,9 +195,13 @@ def build(ctx) -> Section:
             home_rows,
         ),
     )
+    t21_text, t21_fig, t21_errata = _table_2_1(ctx, available)
+    parts.append(t21_text)
+    figures.append(t21_fig)
     errata = (
         Erratum("thesis Figure 2.12 caption", "Generic PUMA kinematic model",
                 "Generic Fanuc kinematic model (Figure 2.11 is the PUMA one; Table 2.3 "
                 "gives the Fanuc table with alpha2 = 180 deg)"),
+        *t21_errata,
     )
     return Section(TITLE, "\n".join(parts), tuple(figures), errata)
