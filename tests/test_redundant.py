@@ -463,7 +463,7 @@ def test_report_section_builds_quick(tmp_path):
 
     sec = planar_redundant.build(ReportContext(tmp_path, quick=True))
     assert planar_redundant.ORDER == 60 and sec.title == "Planar redundant manipulator"
-    assert "number of motors" in sec.markdown and len(sec.figures) == 5
+    assert "number of motors" in sec.markdown and len(sec.figures) == 6
     assert all((tmp_path / f).is_file() for f in sec.figures)
     assert len(sec.errata) >= 10
 
