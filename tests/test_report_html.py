@@ -217,3 +217,13 @@ def test_full_report_under_5_mb_with_resolving_toc(tmp_path):
     assert all(h[1:] in p.ids for h in p.toc_links) and p.toc_links
     assert all(img.get("alt") for img in p.imgs)
     assert "<blockquote" not in html
+
+
+def test_toc_sits_after_the_introduction_and_nests_subsections(tmp_path):
+    html = to_html("# T\n\nintro\n\n## A\n\nx\n\n### A.1\n\n## A\n", tmp_path, "t")
+    body = html.split("<body>", 1)[1]
+    assert body.index("<p>intro</p>") < body.index("<nav") < body.index('<h2 id="a"')
+    nav = body[body.index("<nav"):body.index("</nav>")]
+    # duplicate titles get distinct ids; the subsection is nested under its section
+    assert re.findall(r'href="#([^"]+)"', nav) == ["a", "a1", "a_1"]
+    assert nav.index('href="#a1"') > nav.index("<ul>", nav.index('href="#a"'))

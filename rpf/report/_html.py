@@ -125,7 +125,14 @@ def to_html(markdown_text: str, out_dir: Path, title: str) -> str:
     toc = md.toc.replace('<div class="toc">', "").rsplit("</div>", 1)[0]
     nav = f'<nav class="toc" aria-label="Contents"><strong>Contents</strong>{toc}</nav>'
     head, sep, rest = body.partition("</h1>")
-    body = head + sep + "\n" + nav + rest if sep else nav + body
+    if not sep:
+        body = nav + body
+    else:  # after the title and its introduction, before the first section
+        intro, sep2, after = rest.partition("</p>")
+        if sep2 and "<h2" not in intro:
+            body = head + sep + intro + sep2 + "\n" + nav + after
+        else:
+            body = head + sep + "\n" + nav + rest
     return (
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
         "<meta name='viewport' content='width=device-width, initial-scale=1'>"
