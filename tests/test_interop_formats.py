@@ -208,3 +208,19 @@ def test_cli_srdf(tmp_path, capsys):
     assert main(["srdf", "puma560", "--samples", "0"]) != 0
     assert main(["srdf", "puma560", "-o", str(tmp_path / "nope" / "x.srdf")]) != 0
     assert "error" in capsys.readouterr().err
+
+
+def test_report_section_interoperability_quick(tmp_path):
+    pytest.importorskip("mujoco", reason="MuJoCo is in the interop extra")
+    from rpf.report import ReportContext
+    from rpf.report.sections import interoperability
+
+    sec = interoperability.build(ReportContext(out_dir=tmp_path, quick=True))
+    assert sec.title == "Interoperability"
+    text = sec.markdown
+    for name in interoperability.QUICK_ROBOTS:
+        assert f"| {name} |" in text
+    rows = [line for line in text.splitlines() if line.startswith("| puma560_thesis")]
+    assert len(rows) == 2 and "FAIL" not in rows[0] and "differs" not in rows[1]
+    assert "| puma560 | no (link 3) |" in text
+    assert "link 3: principal moments" in text
