@@ -23,7 +23,7 @@ FORBIDDEN: dict[str, str] = {
     "notes file industrial_robots.md": r"industrial_robots\.md",
     "notes file robots_from_seeds.md": r"robots_from_seeds",
     "peer_cases folder": r"\bpeer_cases/",
-    "seeds folder or 'the seeds'": r"\bseeds/|\b(the|both|two|of the) seeds\b",
+    "seeds folder or 'the seeds'": r"\bseeds/|\b(the|both|of the) seeds\b",
     "seed documents": r"\bseed documents?\b",
 }
 """Internal names a reader cannot look up, by what they are (value: regex, any case)."""
@@ -64,7 +64,8 @@ def test_the_pattern_catches_each_internal_name():
     for s in samples:
         assert _hits(s, "x"), s
     for s in ["ROS-Industrial abb_irb2400_support, urdf/irb2400_macro.xacro",
-              "Djuric 2007 thesis Table 2.9", "an IK seed (q_seed)", "seeded random"]:
+              "Djuric 2007 thesis Table 2.9", "an IK seed (q_seed)", "seeded random",
+              "two seeds in one basin"]:
         assert not _hits(s, "x"), s
 
 

@@ -1,4 +1,4 @@
-"""Plots that redraw figures of the seed documents from their printed numbers."""
+"""Plots that redraw figures of the thesis and the paper from their printed numbers."""
 
 from __future__ import annotations
 
