@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import pytest
 
 import rpf
 from rpf.cli import main
@@ -54,12 +53,14 @@ def test_cli_urdf_writes_loadable_file(tmp_path, capsys):
 
 
 def test_cli_errors_are_clear(capsys):
-    assert main(["show", "abb_irb14"]) == 2
+    assert main(["show", "abb_irb14"]) == 1
     assert "did you mean" in capsys.readouterr().err
-    assert main(["fk", "abb_irb1400", "--q-deg", "0", "0"]) == 2
+    assert main(["fk", "abb_irb1400", "--q-deg", "0", "0"]) == 1
     assert "needs 6 values" in capsys.readouterr().err
-    with pytest.raises(SystemExit):
-        main(["nonsense"])
+    assert main(["nonsense"]) == 2  # usage error: one line, no traceback
+    err = capsys.readouterr().err
+    assert err.startswith("rpf: error: argument COMMAND: invalid choice: 'nonsense'")
+    assert err.count("\n") == 1
 
 
 def test_reproduce_robot_models_section(tmp_path, capsys):

@@ -46,7 +46,7 @@ def test_cli_ik_json_matches_solve(capsys):
 
 
 def test_cli_ik_rounded_nsa_rejected_with_hint(capsys):
-    assert main(["ik", "abb_irb1400", *POINT2]) == 2
+    assert main(["ik", "abb_irb1400", *POINT2]) == 1
     assert "--orthonormalize" in capsys.readouterr().err
 
 
@@ -55,7 +55,7 @@ def test_cli_ik_unreachable_and_non_rpf(capsys):
                  "--rpy-deg", "0", "0", "0"]) == 0
     assert "0 of 8" in capsys.readouterr().out
     assert main(["ik", "planar_redundant_proposed", "--xyz-mm", "100", "0", "0",
-                 "--rpy-deg", "0", "0", "0"]) == 2
+                 "--rpy-deg", "0", "0", "0"]) == 1
     assert "solve_numeric" in capsys.readouterr().err
 
 

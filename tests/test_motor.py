@@ -257,7 +257,7 @@ def test_cli_motors_table_and_json(capsys):
     row = data["motors"][1]
     np.testing.assert_allclose(row["stall_current"], 40.0 / row["resistance"])
     assert row["designed"]["phase_margin_deg"] >= 60.0
-    assert main(["motors", "abb_irb1400"]) == 2  # no motor data: clear error
+    assert main(["motors", "abb_irb1400"]) == 1  # no motor data: clear error
     assert "no motor data" in capsys.readouterr().err
 
 

@@ -447,11 +447,11 @@ def test_cli_redundant_json_and_ik(capsys):
     assert main(["redundant", "--samples", "51", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["case"] == 1 and len(data["sizing"]) == 2
-    assert main(["redundant-ik", "300", "100", "200"]) == 0
+    assert main(["redundant-ik", "--xyz-mm", "300", "100", "200"]) == 0
     assert "theta1 [deg]" in capsys.readouterr().out
-    assert main(["redundant-ik", "3000", "0", "0"]) == 0
+    assert main(["redundant-ik", "--xyz-mm", "3000", "0", "0"]) == 0
     assert "out of reach" in capsys.readouterr().out
-    assert main(["redundant", "--samples", "1"]) == 2
+    assert main(["redundant", "--samples", "1"]) == 1
 
 
 def test_report_section_builds_quick(tmp_path):

@@ -317,7 +317,8 @@ def test_cli_simulate_prints_metrics(capsys, tmp_path):
     from rpf.cli import main
 
     png = tmp_path / "fig646.png"
-    argv = ["simulate", "puma560", "--duration", "0.5", "--json", "--plot", str(png)]
+    argv = ["simulate", "puma560", "--duration-s", "0.5", "--json", "--plot", str(png),
+            "-q"]
     assert main(argv) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["controller"] == "designed" and len(data["rms_error_deg"]) == 6
@@ -328,7 +329,7 @@ def test_cli_simulate_prints_metrics(capsys, tmp_path):
             [
                 "simulate",
                 "puma560_thesis",
-                "--duration",
+                "--duration",  # the old spelling, kept as a hidden alias
                 "0.3",
                 "--controller",
                 "thesis",
@@ -337,15 +338,16 @@ def test_cli_simulate_prints_metrics(capsys, tmp_path):
         == 0
     )
     assert "RMS err [deg]" in capsys.readouterr().out
-    argv = ["simulate", "puma560", "--duration", "0.3", "--controller", "pid",
+    argv = ["simulate", "puma560", "--duration-s", "0.3", "--controller", "pid",
             "--feedforward", "motor", "--json"]
     assert main(argv) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["controller"] == "pid" and data["feedforward"] == "motor"
-    from rpf.cli._motors import SIM_CONTROLLERS, SIM_FEEDFORWARDS
-    from rpf.sim import CONTROLLERS, FEEDFORWARDS
+    from rpf.cli._motors import SIM_CONTROLLERS, SIM_FEEDFORWARDS, SIM_METHODS
+    from rpf.sim import CONTROLLERS, FEEDFORWARDS, METHODS
 
     assert SIM_CONTROLLERS == CONTROLLERS and SIM_FEEDFORWARDS == FEEDFORWARDS
+    assert SIM_METHODS == METHODS
     assert max(data["peak_voltage_v"]) <= 40.0
 
 

@@ -174,7 +174,7 @@ def test_cli_singularity_reports_kinds(capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["kinds"] == ["regular"]
     assert data["det_J_m3"] == pytest.approx(data["det_J_pinocchio_m3"], rel=1e-9)
-    assert main(["singularity", "abb_irb1400", "--q-deg", "1", "2"]) == 2
+    assert main(["singularity", "abb_irb1400", "--q-deg", "1", "2"]) == 1
     assert "6 values" in capsys.readouterr().err
     assert main(["singularity", "planar_redundant_conventional", "--q-deg",
-                 *["0"] * 6]) == 2
+                 *["0"] * 6]) == 1

@@ -5,8 +5,22 @@ from __future__ import annotations
 import numpy as np
 
 from rpf import transforms as tf
-from rpf.cli._common import add_robot_argument, dump_json, print_table
+from rpf.cli._common import add_robot_argument, dump_json, finite_float, print_table
 from rpf.formats.toml_read import load_robot
+
+NSA_ROUNDING_TOL: float = 0.05
+"""Largest ``|R^T R - I|`` entry ``--orthonormalize`` repairs in n, s, a.
+
+Printed n, s, a columns are rounded to as few as 2 decimals (thesis Table 2.10
+point 2: n = (-0.32, 0.94, 0) gives 0.014); a rounding error of 0.005 per entry
+changes an entry of ``R^T R`` by at most ``2 sqrt(3) 0.005 = 0.017``, so 0.05
+keeps a margin, while a wrong or degenerate frame (all zeros, two equal columns)
+deviates by order 1 and is rejected instead of being replaced by an arbitrary
+nearby rotation."""
+
+LIMIT_SLACK_RAD: float = 1e-12
+"""A joint value this far outside a limit still counts as inside (round-off); the
+same slack as ``rpf.ik.within_limits``."""
 
 
 def register(subparsers) -> None:
@@ -14,23 +28,39 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "ik", help="closed-form inverse kinematics: all eight (A, E, W) branches",
         description="Solve the pose of the robot's end frame (mm, degrees) for all "
-        "eight branches in the thesis order; NaN rows do not exist.")
+        "eight branches in the thesis order; '-' rows do not exist, and joints "
+        "outside the robot's limits (also after adding 360 deg) are marked.")
     add_robot_argument(p)
-    p.add_argument("--xyz-mm", nargs=3, type=float, required=True,
+    p.add_argument("--xyz-mm", nargs=3, type=finite_float, required=True,
                    metavar=("X", "Y", "Z"),
                    help="position of the end frame [mm]")
     orient = p.add_mutually_exclusive_group(required=True)
-    orient.add_argument("--nsa", nargs=9, type=float,
+    orient.add_argument("--nsa", nargs=9, type=finite_float,
                         metavar=("n1", "n2", "n3", "s1", "s2", "s3", "a1", "a2", "a3"),
                         help="orientation as the n, s, a columns (thesis notation)")
-    orient.add_argument("--rpy-deg", nargs=3, type=float, metavar=("R", "P", "Y"),
+    orient.add_argument("--rpy-deg", nargs=3, type=finite_float,
+                        metavar=("R", "P", "Y"),
                         help="orientation as URDF roll, pitch, yaw [deg]")
     p.add_argument("--orthonormalize", action="store_true",
-                   help="replace rounded n, s, a by the nearest rotation (SVD)")
-    p.add_argument("--seed-deg", nargs=6, type=float, metavar="Q",
+                   help="replace rounded n, s, a by the nearest rotation (SVD); "
+                   f"deviations above {NSA_ROUNDING_TOL:g} are an error")
+    p.add_argument("--seed-deg", nargs=6, type=finite_float, metavar="Q",
                    help="current joints [deg]; q4 is kept at a degenerate wrist")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=_cmd_ik)
+
+
+def _rounded_rotation(R: np.ndarray) -> np.ndarray:
+    """The nearest rotation of a rounded n, s, a; ValueError for a degenerate frame."""
+    dev = float(np.abs(R.T @ R - np.eye(3)).max())
+    det = float(np.linalg.det(R))
+    if not (dev <= NSA_ROUNDING_TOL and det > 0.0):
+        raise ValueError(
+            f"--nsa is not a rounded rotation (|R^T R - I| = {dev:.3g}, det = "
+            f"{det:.3g}); --orthonormalize only repairs rounding up to "
+            f"{NSA_ROUNDING_TOL:g} (NSA_ROUNDING_TOL)"
+        )
+    return tf.orthonormalize(R)
 
 
 def pose_from_args(args) -> np.ndarray:
@@ -40,7 +70,7 @@ def pose_from_args(args) -> np.ndarray:
         v = np.asarray(args.nsa, float)
         R = np.column_stack([v[0:3], v[3:6], v[6:9]])
         if args.orthonormalize:
-            R = tf.orthonormalize(R)
+            R = _rounded_rotation(R)
     else:
         R = tf.matrix_from_rpy(np.deg2rad(args.rpy_deg))
     try:
@@ -48,6 +78,16 @@ def pose_from_args(args) -> np.ndarray:
     except ValueError as exc:
         hint = "; add --orthonormalize for rounded n, s, a" if args.nsa else ""
         raise ValueError(f"{exc}{hint}") from exc
+
+
+def outside_limits(robot, q: np.ndarray) -> list[int]:
+    """1-based joints of ``q`` [rad] outside the limits, also modulo 2 pi."""
+    lo, hi = robot.lower - LIMIT_SLACK_RAD, robot.upper + LIMIT_SLACK_RAD
+    two_pi = 2.0 * np.pi
+    # the smallest q + 2 pi k above lo; inside when it is not above hi
+    lowest = lo + np.mod(q - lo, two_pi)
+    return [j + 1 for j in range(len(q)) if not (lo[j] <= q[j] <= hi[j]
+                                                 or lowest[j] <= hi[j])]
 
 
 def _cmd_ik(args) -> int:
@@ -58,23 +98,35 @@ def _cmd_ik(args) -> int:
     seed = None if args.seed_deg is None else np.deg2rad(args.seed_deg)
     sol = ik.solve(robot, T, q_seed=seed)
     q_deg = np.rad2deg(sol.q)
+    outside = [outside_limits(robot, q) if v else [] for q, v in zip(
+        sol.q, sol.valid, strict=True)]
+    n_inside = sum(bool(v) and not o for v, o in zip(sol.valid, outside, strict=True))
     if args.json:
         print(dump_json({
             "robot": robot.name,
             "branches": [
                 {"A": int(c[0]), "E": int(c[1]), "W": int(c[2]), "valid": bool(v),
-                 "wrist_singular": bool(s), "q_deg": q}
-                for c, v, s, q in zip(sol.config, sol.valid, sol.wrist_singular, q_deg,
-                                      strict=True)
+                 "wrist_singular": bool(s), "q_deg": q,
+                 "within_limits": bool(v) and not o, "outside_limits_joints": o}
+                for c, v, s, q, o in zip(sol.config, sol.valid, sol.wrist_singular,
+                                         q_deg, outside, strict=True)
             ],
         }))
         return 0
     rows = []
-    for i, (c, v, s, q) in enumerate(zip(sol.config, sol.valid, sol.wrist_singular,
-                                         q_deg, strict=True)):
-        joints = [f"{x:.4f}" for x in q] if v else ["-"] * 6
-        note = "wrist singular" if s else ("" if v else "unreachable")
-        rows.append([i + 1, f"{c[0]:+d}, {c[1]:+d}, {c[2]:+d}", *joints, note])
-    print(f"{robot.name}: {int(sol.n_valid)} of 8 branches exist (joint values in deg)")
+    for i, (c, v, s, q, o) in enumerate(zip(sol.config, sol.valid, sol.wrist_singular,
+                                            q_deg, outside, strict=True)):
+        joints = [f"{x:.4f}" + ("*" if j + 1 in o else "") for j, x in enumerate(q)]
+        notes = []
+        if not v:
+            joints, notes = ["-"] * 6, ["unreachable"]
+        if s:
+            notes.append("wrist singular")
+        if o:
+            notes.append("outside limits: " + ", ".join(f"q{j}" for j in o))
+        rows.append([i + 1, f"{c[0]:+d}, {c[1]:+d}, {c[2]:+d}", *joints,
+                     "; ".join(notes)])
+    print(f"{robot.name}: {int(sol.n_valid)} of 8 branches exist, {n_inside} within "
+          "the joint limits (joint values in deg; * = outside its limits)")
     print_table(["#", "A, E, W", "q1", "q2", "q3", "q4", "q5", "q6", "note"], rows)
     return 0

@@ -5,17 +5,30 @@ Sub-commands about motors and control: ``rpf motors``, ``rpf simulate``.
 
 from __future__ import annotations
 
+import argparse
+
 import numpy as np
 
-from rpf.cli._common import add_robot_argument, dump_json, print_table
+from rpf.cli._common import (
+    add_quiet_argument,
+    add_robot_argument,
+    check_writable,
+    dump_json,
+    positive_float,
+    print_table,
+    progress,
+)
 from rpf.formats.toml_read import load_robot
 from rpf.units import RPM_PER_RAD_S
 
-# Kept in step with rpf.sim.CONTROLLERS / FEEDFORWARDS (not imported: the CLI stays
-# light until a command runs; tests check both lists agree).
+# Kept in step with rpf.sim.CONTROLLERS / FEEDFORWARDS / METHODS (not imported: the
+# CLI stays light until a command runs; tests check the lists agree).
 SIM_CONTROLLERS: tuple[str, ...] = ("designed", "thesis", "pid")
 SIM_FEEDFORWARDS: tuple[str, ...] = (
     "none", "gravity", "computed_torque", "motor", "motor+gravity"
+)
+SIM_METHODS: tuple[str, ...] = (
+    "auto", "LSODA", "Radau", "BDF", "RK45", "RK23", "DOP853"
 )
 
 
@@ -29,7 +42,11 @@ def register(subparsers) -> None:
         "the largest link inertia over the robot's named configurations.",
     )
     add_robot_argument(p)
-    p.add_argument("--v-max", type=float, default=None, help="voltage limit [V]")
+    p.add_argument("--voltage-limit-v", type=positive_float, default=None,
+                   metavar="V", help="amplifier voltage limit [V] (default: the "
+                   "robot file's, else 40 V)")
+    p.add_argument("--v-max", dest="voltage_limit_v", type=positive_float,
+                   help=argparse.SUPPRESS)  # the old spelling
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_motors)
 
@@ -54,17 +71,19 @@ def register(subparsers) -> None:
         "computed_torque: full inverse dynamics",
     )
     s.add_argument(
-        "--duration",
-        type=float,
+        "--duration-s",
+        type=positive_float,
         default=None,
         metavar="S",
         help="simulated time [s] (default: the whole path, 10 s)",
     )
+    s.add_argument("--duration", dest="duration_s", type=positive_float,
+                   help=argparse.SUPPRESS)  # the old spelling
     s.add_argument(
         "--method",
         default="auto",
-        help="solve_ivp method (LSODA, BDF, Radau); auto: LSODA for PI loops, "
-        "Radau for PID loops",
+        choices=SIM_METHODS,
+        help="solve_ivp method; auto: LSODA for PI loops, Radau for PID loops",
     )
     s.add_argument(
         "--plot",
@@ -73,6 +92,7 @@ def register(subparsers) -> None:
         help="save the joint-position traces (Figure 6.46) to this file",
     )
     s.add_argument("--json", action="store_true", help="print JSON")
+    add_quiet_argument(s)
     s.set_defaults(func=_cmd_simulate)
 
 
@@ -161,7 +181,7 @@ def _cmd_motors(args) -> int:
     robot = load_robot(args.robot)
     if robot.motors is None:
         raise ValueError(f"{robot.name} has no motor data ([joint.motor] tables)")
-    out = motors_summary(robot, args.v_max)
+    out = motors_summary(robot, args.voltage_limit_v)
     if args.json:
         for r in out["motors"]:
             r["pole_1"], r["pole_2"] = _fmt_pole(r["pole_1"]), _fmt_pole(r["pole_2"])
@@ -299,14 +319,30 @@ def _cmd_motors(args) -> int:
 def _cmd_simulate(args) -> int:
     from rpf.sim import simulate
 
+    if args.plot:
+        check_writable(args.plot, "--plot")
     robot = load_robot(args.robot)
-    res = simulate(
-        robot,
-        controller=args.controller,
-        feedforward=args.feedforward,
-        duration=args.duration,
-        method=args.method,
-    )
+    bars, shown = [], [0.0]  # the bar starts with the integration (t_end known)
+
+    def on_time(t: float, t_end: float) -> None:
+        if not bars:
+            bars.append(progress(t_end, "simulated", "s", quiet=args.quiet))
+        if t > shown[0]:
+            bars[0].update(t - shown[0])
+            shown[0] = t
+
+    try:
+        res = simulate(
+            robot,
+            controller=args.controller,
+            feedforward=args.feedforward,
+            duration=args.duration_s,
+            method=args.method,
+            progress=on_time,
+        )
+    finally:
+        for bar in bars:
+            bar.close()
     metrics = {
         "robot": robot.name,
         "controller": res.controller,

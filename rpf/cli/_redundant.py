@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rpf.cli._common import dump_json, print_table
+from rpf.cli._common import dump_json, finite_float, positive_int, print_table
 
 
 def register(subparsers) -> None:
@@ -16,8 +16,8 @@ def register(subparsers) -> None:
                     "and mass).")
     p.add_argument("--case", type=int, choices=(1, 2), default=1,
                    help="paper trajectory (default 1)")
-    p.add_argument("--samples", type=int, default=1001,
-                   help="time samples (default 1001)")
+    p.add_argument("--samples", type=positive_int, default=1001,
+                   help="time samples, >= 2 (default 1001)")
     p.add_argument("--sizing", action="store_true",
                    help="also print the per-motor sizing table of both designs")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
@@ -26,8 +26,9 @@ def register(subparsers) -> None:
     q = subparsers.add_parser(
         "redundant-ik", help="all motor angles of the 3-motor arm for a position",
         description="Position IK of the proposed planar arm: every (theta1, theta2, "
-                    "theta3) in degrees that puts the end point at X Y Z (mm).")
-    q.add_argument("xyz", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                    "theta3) in degrees that puts the end point at --xyz-mm X Y Z.")
+    q.add_argument("--xyz-mm", nargs=3, type=finite_float, required=True,
+                   metavar=("X", "Y", "Z"),
                    help="end-point position in mm (base frame)")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_cmd_ik)
@@ -69,13 +70,13 @@ def _cmd_ik(args) -> int:
     from rpf.redundant import paper_design, solve_position
 
     robot = paper_design("proposed").robot()
-    sol = solve_position(robot, np.asarray(args.xyz) / 1000.0)
+    sol = solve_position(robot, np.asarray(args.xyz_mm) / 1000.0)
     if args.json:
-        print(dump_json({"target_mm": list(args.xyz), "reachable": sol.reachable,
+        print(dump_json({"target_mm": list(args.xyz_mm), "reachable": sol.reachable,
                          "q_deg": np.rad2deg(sol.q), "error_m": sol.error}))
         return 0
     if not sol.reachable:
-        x, y, z = args.xyz
+        x, y, z = args.xyz_mm
         print(f"({x:g}, {y:g}, {z:g}) mm is out of reach: no solution")
         return 0
     print_table(["#", "theta1 [deg]", "theta2 [deg]", "theta3 [deg]", "FK error [m]"],

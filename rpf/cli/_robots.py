@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from rpf.cli._common import add_robot_argument, dump_json, print_table, q_rad_from_args
+from rpf.cli._common import (
+    add_out_argument,
+    add_robot_argument,
+    check_writable,
+    dump_json,
+    finite_float,
+    print_table,
+    q_rad_from_args,
+)
 from rpf.errors import NotRPFError
 from rpf.formats.toml_read import list_robots, load_robot, robot_path
 from rpf.formats.urdf import to_urdf
@@ -45,17 +54,27 @@ def robots_markdown() -> str:
     return "\n".join(lines) + "\n"
 
 
+def _yes(flag) -> str:
+    return "yes" if flag else "no"
+
+
 def _cmd_robots(args) -> int:
     if args.markdown:
         sys.stdout.write(robots_markdown())
         return 0
-    rows = []
-    for name in list_robots():
-        r = load_robot(name)
+    rows, robots = [], [load_robot(name) for name in list_robots()]
+    for name, r in zip(list_robots(), robots, strict=True):
         kind, K = _classify(r)
         src = r.source if len(r.source) <= 50 else r.source[:47] + "..."
-        rows.append([name, r.brand, kind, K, "yes" if r.verified else "no", src])
-    print_table(["name", "brand", "kind", "K", "checked", "source"], rows)
+        rows.append([name, r.brand, kind, K, _yes(r.inertials is not None),
+                     _yes(r.motors is not None), _yes(r.verified), src])
+    print_table(["name", "brand", "kind", "K", "inertials", "motors", "checked",
+                 "source"], rows)
+    n_in = sum(r.inertials is not None for r in robots)
+    n_mo = sum(r.motors is not None for r in robots)
+    print(f"\n{n_in} of {len(robots)} robots have inertials (needed by the "
+          f"dynamics and 'rpf simulate'), {n_mo} have motors ('rpf motors', "
+          "'rpf simulate')")
     return 0
 
 
@@ -100,12 +119,14 @@ def _cmd_show(args) -> int:
 
 
 def _cmd_urdf(args) -> int:
+    out = args.out or "-"
+    check_writable(out)
     text = to_urdf(load_robot(args.robot))
-    if args.output in (None, "-"):
+    if out == "-":
         sys.stdout.write(text)
     else:
-        Path(args.output).write_text(text, encoding="utf-8")
-        print(f"wrote {args.output}")
+        Path(out).write_text(text, encoding="utf-8")
+        print(f"wrote {out}")
     return 0
 
 
@@ -147,17 +168,18 @@ def register(subparsers) -> None:
     p.set_defaults(func=_cmd_show)
     p = subparsers.add_parser("urdf", help="write the URDF of a robot")
     add_robot_argument(p)
-    p.add_argument("-o", "--output", help="output file (default: standard output)")
+    add_out_argument(p, "output file (default or '-': standard output)")
+    p.add_argument("--output", dest="out", help=argparse.SUPPRESS)  # old spelling
     p.set_defaults(func=_cmd_urdf)
     p = subparsers.add_parser("fk", help="forward kinematics of the end frame")
     add_robot_argument(p)
     p.add_argument(
         "--q-deg",
         nargs="+",
-        type=float,
+        type=finite_float,
         required=True,
         metavar="Q",
-        help="joint values in degrees",
+        help="joint values in degrees (negative values as -1e-3 are fine)",
     )
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=_cmd_fk)

@@ -2,10 +2,24 @@
 
 from __future__ import annotations
 
+import argparse
+from pathlib import Path
+
 import numpy as np
 
-from rpf.cli._common import add_robot_argument, dump_json, print_table, q_rad_from_args
+from rpf.cli._common import (
+    add_robot_argument,
+    check_writable,
+    dump_json,
+    finite_float,
+    positive_float,
+    print_table,
+    q_rad_from_args,
+)
 from rpf.formats.toml_read import load_robot
+
+MESH_SUFFIXES: tuple[str, ...] = (".stl", ".ply")
+"""Mesh file types ``rpf workspace -o`` writes (trimesh)."""
 
 
 def register(subparsers) -> None:
@@ -18,12 +32,15 @@ def register(subparsers) -> None:
     add_robot_argument(p)
     p.add_argument("--point", choices=("wrist", "flange", "tool"), default="wrist",
                    help="envelope of the wrist centre (default), flange or tool point")
-    p.add_argument("--step-deg", type=float, default=0.5,
+    p.add_argument("--step-deg", type=positive_float, default=0.5,
                    help="sampling step of joints 2 and 3 [deg] (default 0.5)")
-    p.add_argument("--delta-mm", type=float, default=5.0,
+    p.add_argument("--delta-mm", type=positive_float, default=5.0,
                    help="FBP offset delta and grid spacing [mm] (default 5)")
-    p.add_argument("--stl", metavar="FILE", help="write the 1-2-3 envelope as STL")
-    p.add_argument("--ply", metavar="FILE", help="write the 1-2-3 envelope as PLY")
+    p.add_argument("-o", "--out", metavar="FILE", action="append", dest="meshes",
+                   help="write the closed 1-2-3 envelope mesh; the type follows "
+                   f"the suffix ({', '.join(MESH_SUFFIXES)}); may be repeated")
+    for old in ("--stl", "--ply"):  # the old spellings, kept as hidden aliases
+        p.add_argument(old, action="append", dest="meshes", help=argparse.SUPPRESS)
     p.add_argument("--validate", action="store_true",
                    help="compare FBP with dense forward sampling (slower)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
@@ -34,7 +51,7 @@ def register(subparsers) -> None:
         description="Evaluate the thesis singularity conditions (Eqs. 89-91, C_b "
         "corrected) and the Jacobian measures at joint values in degrees.")
     add_robot_argument(s)
-    s.add_argument("--q-deg", nargs="+", type=float, required=True, metavar="Q",
+    s.add_argument("--q-deg", nargs="+", type=finite_float, required=True, metavar="Q",
                    help="joint values q1..q6 [deg]")
     s.add_argument("--json", action="store_true", help="machine-readable output")
     s.set_defaults(func=_cmd_singularity)
@@ -43,13 +60,18 @@ def register(subparsers) -> None:
 def _cmd_workspace(args) -> int:
     from rpf import workspace as ws
 
+    meshes = args.meshes or []
+    for path in meshes:  # before the envelope is computed
+        if Path(path).suffix.lower() not in MESH_SUFFIXES:
+            raise ValueError(f"-o/--out {path!r}: the mesh file must end in "
+                             f"{' or '.join(MESH_SUFFIXES)}")
+        check_writable(path)
     robot = load_robot(args.robot)
     env = ws.envelope_23(robot, args.point, step_deg=args.step_deg,
                          delta=args.delta_mm / 1000.0)
     swept = ws.envelope_123(robot, env)
-    for path in (args.stl, args.ply):
-        if path:
-            ws.save_mesh(swept, path)
+    for path in meshes:
+        ws.save_mesh(swept, path)
     out = {
         "robot": robot.name, "point": args.point, "step_deg": args.step_deg,
         "delta_mm": args.delta_mm, "area_m2": env.area, "volume_m3": swept.volume,
@@ -58,7 +80,7 @@ def _cmd_workspace(args) -> int:
         "n_outer": len(env.outer), "n_inner": len(env.inner),
         "theta1_range_deg": np.rad2deg(swept.theta1_range),
     }
-    if args.stl or args.ply:  # the closed mesh is built only when written
+    if meshes:  # the closed mesh is built only when written
         out.update(mesh_faces=len(swept.faces), mesh_volume_m3=swept.mesh_volume)
     if args.validate:
         chk = ws.validate_envelope(env)
@@ -75,9 +97,8 @@ def _cmd_workspace(args) -> int:
              (np.array2string(v, precision=2) if isinstance(v, np.ndarray) else v)]
             for k, v in out.items() if k not in ("robot", "point")]
     print_table(["quantity", "value"], rows)
-    for path in (args.stl, args.ply):
-        if path:
-            print(f"wrote {path}")
+    for path in meshes:
+        print(f"wrote {path}")
     return 0
 
 
