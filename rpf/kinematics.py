@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rpf import transforms as tf
 from rpf.robot import Robot
 from rpf.formats.urdf import to_urdf
 
@@ -29,7 +30,7 @@ def forward_kinematics(robot: Robot, q) -> np.ndarray:
 
 def fk_batch(robot: Robot, Q) -> np.ndarray:
     """End-frame poses (N, 4, 4) for joint vectors Q (N, n), without a Python loop."""
-    Q = np.asarray(Q, dtype=float)
+    Q = tf.check_finite(Q, "Q")  # also refuses complex values
     if Q.ndim != 2:
         raise ValueError(f"Q must have shape (N, {robot.n}), got {Q.shape}")
     return robot.fk(Q)

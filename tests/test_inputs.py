@@ -22,6 +22,26 @@ def test_fk_complex_q_rejected_gh10(puma):
         puma.fk(np.array([0, 0, 0, 0, 0, 1j]))
     with pytest.raises(TypeError, match="q must be real"):
         puma.fk([0, 0, 0, 0, 0, 0.5 + 0j])
+    with pytest.raises(TypeError, match="Q must be real"):
+        rpf.kinematics.fk_batch(puma, np.zeros((2, 6)) + 1j)
+
+
+def test_ik_and_jacobian_complex_input_rejected_gh10(puma):
+    import warnings
+
+    from rpf.jacobian import jacobian
+
+    T = puma.fk(np.zeros(6))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no ComplexWarning on the way
+        with pytest.raises(TypeError, match="T must be real"):
+            rpf.ik.solve(puma, T + 0j)
+        with pytest.raises(TypeError, match="q_seed must be real"):
+            rpf.ik.solve(puma, T, q_seed=np.zeros(6) + 0j)
+        with pytest.raises(TypeError, match="q must be real"):
+            jacobian(puma, np.zeros(6) + 1j)
+        np.testing.assert_allclose(jacobian(puma, [0, 0, 0, 0, 0, 0]),
+                                   jacobian(puma, np.zeros(6)), atol=0)
 
 
 # --- class 6: NaN out of dynamics, shapes, empty batches --------------------------

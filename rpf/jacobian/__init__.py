@@ -105,8 +105,8 @@ def jacobian(robot, q, *, frame: str = "world", link: str = END_FRAME):
     if isinstance(robot, Robot):
         last[:] = (weakref.ref(robot), frame, link, model, data, fid, (model.nq,),
                    ref)
-    arr = np.asarray(q, dtype=float)
-    if arr.shape == (model.nq,) and np.isfinite(arr).all():  # one q
+    arr = np.asarray(q)
+    if arr.dtype == _FLOAT and arr.shape == (model.nq,) and np.isfinite(arr).all():
         # computeFrameJacobian returns a new array (it owns its data)
         return pin.computeFrameJacobian(model, data, arr, fid, ref)
     q = tf.check_finite(q, "q", (..., model.nq))
