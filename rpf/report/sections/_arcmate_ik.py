@@ -233,7 +233,7 @@ def markdown(robot: Robot) -> tuple[str, list]:
         f"{MATCH_TOL_DEG} deg in q1..q5 (matching is on q1..q5; at the wrist-singular "
         f"home pose on q1..q3, q5 and q4 + q6). The robot file's joint limits are "
         "borrowed from the successor model (see `rpf show fanuc_arcmate120il`), so "
-        "the limits column is indicative only.\n",
+        "the limits column is indicative only.\n\n",
         f"- **Unreachable branches printed.** {reach_txt}. The arm reaches at most "
         f"{reach * 1000:.2f} mm from the shoulder, at q3 = {np.rad2deg(q3_st):.4f} deg "
         "(elbow fully stretched, computed from the D-H table); the printed q3 of "

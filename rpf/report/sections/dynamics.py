@@ -40,6 +40,10 @@ ZERO_ELEMENT: float = 1e-12
 """An rpf element whose largest magnitude is below this [SI] is shown as zero."""
 
 
+def _span(r) -> str:
+    return f"[{r[0] + 0.0:.3g}, {r[1] + 0.0:.3g}]"  # + 0.0 turns -0.0 into 0
+
+
 def _rel(c) -> str:
     scale = max(abs(c.rpf_range[0]), abs(c.rpf_range[1]))
     return f"{c.max_abs_error / scale:.2g}" if scale > ZERO_ELEMENT else "(rpf = 0)"
@@ -252,8 +256,8 @@ def build(ctx) -> Section:
             c.equation,
             c.element,
             model,
-            f"[{c.printed_range[0]:.3g}, {c.printed_range[1]:.3g}]",
-            f"[{c.rpf_range[0]:.3g}, {c.rpf_range[1]:.3g}]",
+            _span(c.printed_range),
+            _span(c.rpf_range),
             c.max_abs_error,
             _rel(c),
             "yes" if c.depends_on_theta1 else "no",
@@ -307,8 +311,8 @@ def build(ctx) -> Section:
     errata = [
         Erratum(
             f"thesis {c.equation}, {c.element}",
-            f"range [{c.printed_range[0]:.3g}, {c.printed_range[1]:.3g}]",
-            f"{c.note}; rpf range [{c.rpf_range[0]:.3g}, {c.rpf_range[1]:.3g}]",
+            "range " + _span(c.printed_range),
+            f"{c.note}; rpf range {_span(c.rpf_range)}",
             kind=("deliberate simplification" if c.equation in SIMPLIFICATIONS
                   else "error"),
         )
