@@ -116,12 +116,16 @@ class InertiaWarning(UserWarning):
     """A link inertia that no physical body can have (triangle inequality broken)."""
 
 
+_WARNED: set = set()
+
+
 def warn_inconsistent(robot, source: str) -> None:
-    """Warn (``InertiaWarning``, once per robot and message) about broken tensors."""
+    """Warn (``InertiaWarning``) about broken tensors, once per file and process."""
     import warnings
 
     lines = describe(robot)
-    if lines:
+    if lines and (source, robot.name) not in _WARNED:
+        _WARNED.add((source, robot.name))
         warnings.warn(
             f"{source}: {robot.name}: inertia tensors break the triangle inequality: "
             + "; ".join(lines),
