@@ -22,7 +22,8 @@ def test_cli_import_prints_chain_and_writes_loadable_file(tmp_path, capsys, rng)
     assert main(["import", str(urdf), "-o", str(out)]) == 0
     text = capsys.readouterr().out
     for needle in ("joint_a1", "classification: RPF", "kind puma", "D-H table",
-                   "base:", "tool:", "axes 4 and 5 meet", f"wrote {out}"):
+                   "base:", "tool:", "axes 4 and 5 meet", f"wrote {out}",
+                   "FK check against the file's own chain"):
         assert needle in text, needle
     robot = rpf.load_robot(out)
     ref = rpf.from_urdf(urdf)
@@ -91,3 +92,12 @@ def test_cli_import_out_dash_prints_the_robot_file(capsys):
     assert main(["import", str(DATA / "urdf" / "m10ia.urdf"), "-o", "-"]) == 0
     data = tomllib.loads(capsys.readouterr().out)
     assert data["name"] == "fanuc_m10ia" and len(data["joint"]) == 6
+
+
+def test_cli_import_repair_prints_the_fk_change(capsys):
+    args = ["import", str(DATA / "urdf" / "kr16_2.urdf"), "--repair-deg", "0.01",
+            "--repair-mm", "0.001"]
+    assert main(args) == 0
+    assert "repair: FK differs from the file by up to" in capsys.readouterr().out
+    assert main(args[:2] + ["--repair-deg", "-1"]) != 0
+    assert "--repair-deg must be a finite number >= 0" in capsys.readouterr().err

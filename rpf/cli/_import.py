@@ -32,6 +32,11 @@ def register(subparsers) -> None:
     p.add_argument("file", metavar="FILE", help=".urdf or .xacro file")
     _add_chain_arguments(p)
     p.add_argument("--name", help="robot name (default: the URDF <robot name>)")
+    p.add_argument("--repair-deg", type=float, default=0.0, metavar="DEG",
+                   help="make axes within DEG of parallel/perpendicular exact (the "
+                   "model then differs from the file; the change is printed)")
+    p.add_argument("--repair-mm", type=float, default=0.0, metavar="MM",
+                   help="make common normals shorter than MM meet")
     p.add_argument("-o", "--out", metavar="PATH",
                    help="write the robot file here (e.g. robots/NAME.toml; '-': "
                    "print it instead of the summary)")
@@ -95,8 +100,14 @@ def _cmd_import(args) -> int:
     from rpf.formats.urdf_import import import_urdf
 
     out = check_writable(args.out) if args.out else None
+    for flag, value in (("--repair-deg", args.repair_deg),
+                        ("--repair-mm", args.repair_mm)):
+        if not (np.isfinite(value) and value >= 0.0):
+            raise ValueError(f"{flag} must be a finite number >= 0, got {value}")
     res = import_urdf(args.file, base_link=args.base, tip_link=args.tip,
-                      name=args.name, package_paths=args.package_path)
+                      name=args.name, package_paths=args.package_path,
+                      repair_tol_rad=float(np.deg2rad(args.repair_deg)),
+                      repair_tol_m=args.repair_mm / 1000.0)
     robot = res.robot
     if out is not None and str(out) == "-":
         from rpf.formats.toml_write import dumps
@@ -113,6 +124,11 @@ def _cmd_import(args) -> int:
     if res.side_branches:
         print(f"side branches left out (masses not modelled): "
               f"{', '.join(res.side_branches)}")
+    if args.repair_deg > 0.0 or args.repair_mm > 0.0:
+        print(f"repair: FK differs from the file by up to "
+              f"{res.repair_error * 1000:.3g} mm (largest entry of the pose change)")
+    print(f"FK check against the file's own chain: {res.fk_error:.3g} m "
+          f"(largest pose entry difference at random q)")
     print(f"classification: {_classification(robot)}")
     print("RPF conditions:")
     for check in res.checks:

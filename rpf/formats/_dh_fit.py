@@ -122,6 +122,41 @@ def _snap_pose(T: np.ndarray) -> np.ndarray:
     return T
 
 
+def repair_axes(points, dirs, tol_rad: float, tol_m: float):
+    """Axis lines made exactly parallel, perpendicular or meeting where they nearly are.
+
+    Each axis is compared with the (already repaired) previous one: within
+    ``tol_rad`` of parallel it becomes parallel, within ``tol_rad`` of perpendicular it
+    is turned about its point to perpendicular; then, if their common normal is
+    shorter than ``tol_m``, it is moved to meet the previous axis, and if that meeting
+    point is within ``tol_m`` of the previous meeting point on the previous axis
+    (a near spherical wrist), it is moved there. The tip frame is not moved.
+    """
+    points = np.array(points, dtype=float)
+    dirs = np.array(dirs, dtype=float)
+    sin_tol = np.sin(tol_rad)
+    meet_prev = None
+    for i in range(1, len(points)):
+        zp, z = dirs[i - 1], dirs[i]
+        c = float(zp @ z)
+        if np.linalg.norm(np.cross(zp, z)) < sin_tol:
+            dirs[i] = np.sign(c) * zp
+        elif abs(c) < sin_tol:
+            dirs[i] = _unit(z - c * zp)
+        z = dirs[i]
+        meet = None
+        if np.linalg.norm(np.cross(zp, z)) > PARALLEL_TOL:
+            foot, other, _ = _common_normal(points[i - 1], zp, points[i], z)
+            if np.linalg.norm(other - foot) < tol_m:
+                points[i] = points[i] - (other - foot)
+                meet = foot
+                if meet_prev is not None and np.linalg.norm(meet - meet_prev) < tol_m:
+                    points[i] = points[i] + (meet_prev - meet)
+                    meet = meet_prev
+        meet_prev = meet
+    return points, dirs
+
+
 def fit_dh(points: np.ndarray, dirs: np.ndarray, T_tip: np.ndarray) -> DHFit:
     """D-H form of a revolute chain from its axis lines at q = 0.
 

@@ -32,6 +32,12 @@ from rpf.robot import Robot
 ILL_CONDITIONED_FACTOR: float = 100.0
 """A D-H length longer than this times the chain's size is reported as ill-conditioned
 (nearly parallel axes whose common normal lies far away)."""
+FK_SELF_CHECK_TOL_M: float = 1e-9
+"""Largest accepted difference [m] between the D-H model's FK and the file's own chain
+FK before an ``IllConditionedWarning`` is raised (the acceptance tolerance)."""
+REPAIR_SAMPLES: int = 64
+"""Random in-limit q on which the imported FK is checked against the file's own
+chain (``UrdfImport.fk_error``) and the change of an axis repair is measured."""
 CONTINUOUS_LIMIT_RAD: float = np.pi
 """Position limits [-pi, pi] of a ``continuous`` joint: every angle once, so each IK
 branch has one representative within the limits."""
@@ -78,6 +84,8 @@ class UrdfImport:
     links: tuple[str, ...]
     side_branches: tuple[str, ...]
     checks: tuple[RpfCheck, ...]
+    repair_error: float = 0.0  # largest FK entry change of the repair [m], 0 if none
+    fk_error: float = 0.0  # largest FK entry difference from the file's chain [m]
 
 
 def _read_source(source, package_paths) -> tuple[str, str]:
@@ -204,7 +212,27 @@ def _mimic_offsets(tree: UrdfTree, actuated: list[str]) -> np.ndarray:
     return out
 
 
-def _check_conditioning(fit, points, T_tip, label, names) -> None:
+def _chain_fk(tree: UrdfTree, path: list[str], q_urdf: np.ndarray) -> np.ndarray:
+    """The URDF's own transform base -> tip for joint values (N, n) (Rodrigues)."""
+    N = q_urdf.shape[0]
+    T = np.broadcast_to(np.eye(4), (N, 4, 4)).copy()
+    k = 0
+    for jn in path:
+        j = tree.joints[jn]
+        T = T @ j.origin
+        if j.type == "fixed":
+            continue
+        u = j.axis
+        K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
+        s, c = np.sin(q_urdf[:, k]), np.cos(q_urdf[:, k])
+        R = np.eye(4) + np.zeros((N, 4, 4))
+        R[:, :3, :3] += s[:, None, None] * K + (1.0 - c)[:, None, None] * (K @ K)
+        T = T @ R
+        k += 1
+    return T
+
+
+def _check_conditioning(fit, points, T_tip, label, names, fk_error) -> None:
     size = max(float(np.linalg.norm(np.vstack([points, T_tip[:3, 3]]), axis=1).max()),
                1e-3)
     for i in range(len(names)):
@@ -214,12 +242,19 @@ def _check_conditioning(fit, points, T_tip, label, names) -> None:
                 f"{label}: D-H row {i + 1} (joint {names[i]!r}) has a length of "
                 f"{length:.3g} m for a chain of {size:.3g} m: neighbouring axes are "
                 f"nearly but not exactly parallel (rounded angles in the file, e.g. "
-                f"1.5708 for pi/2?), so their common normal lies far away; FK stays "
-                f"exact, the closed-form IK does not apply",
+                f"1.5708 for pi/2?), so their common normal lies far away; the FK "
+                f"of this D-H form is off the file by up to {fk_error:.3g} m and "
+                f"the closed-form IK does not apply; repair_tol_rad / repair_tol_m "
+                f"(rpf import --repair-deg/--repair-mm) make such axes exactly "
+                f"parallel",
                 IllConditionedWarning,
                 stacklevel=4,
             )
             return
+    if fk_error > FK_SELF_CHECK_TOL_M:
+        warnings.warn(
+            f"{label}: the D-H form misses the file's own FK by up to {fk_error:.3g} m "
+            f"(ill-conditioned axes)", IllConditionedWarning, stacklevel=4)
 
 
 def _limit(value, default):
@@ -233,11 +268,17 @@ def import_urdf(
     tip_link: str | None = None,
     name: str | None = None,
     package_paths=(),
+    repair_tol_rad: float = 0.0,
+    repair_tol_m: float = 0.0,
 ) -> UrdfImport:
     """Import a URDF/xacro chain; the robot plus the chain and its RPF checks.
 
     Parameters are those of `from_urdf`.
     """
+    for key, value in (("repair_tol_rad", repair_tol_rad),
+                       ("repair_tol_m", repair_tol_m)):
+        if not (np.isfinite(value) and value >= 0.0):
+            raise ValueError(f"{key} must be a finite number >= 0, got {value!r}")
     text, label = _read_source(source, package_paths)
     tree = parse_tree(text, label)
     base, tip, path = find_chain(tree, base_link, tip_link)
@@ -249,8 +290,15 @@ def import_urdf(
         T = poses[j.parent] @ j.origin
         points.append(T[:3, 3])
         dirs.append(T[:3, :3] @ j.axis)
-    fit = _dh_fit.fit_dh(np.array(points), np.array(dirs), poses[tip])
-    _check_conditioning(fit, np.array(points), poses[tip], label, actuated)
+    points, dirs = np.array(points), np.array(dirs)
+    exact = _dh_fit.fit_dh(points, dirs, poses[tip])
+    fit = exact
+    if repair_tol_rad > 0.0 or repair_tol_m > 0.0:
+        fit = _dh_fit.fit_dh(
+            *_dh_fit.repair_axes(points, dirs, repair_tol_rad, repair_tol_m),
+            poses[tip],
+        )
+
     n = len(actuated)
     joints = [tree.joints[jn] for jn in actuated]
     free = [j.type == "continuous" or j.lower is None for j in joints]
@@ -313,6 +361,22 @@ def import_urdf(
         notes="q = the URDF joint values (order, sign, zero); velocity/effort "
         "limits given as 0 or absent in the URDF are unknown (inf)",
     )
+    rng = np.random.default_rng(0)
+    qs = rng.uniform(robot.lower, robot.upper, (REPAIR_SAMPLES, n))
+    if coupling is not None:
+        qa = rng.uniform(-1.0, 1.0, (REPAIR_SAMPLES, coupling.shape[1]))
+        qs = qa @ coupling.T
+    fk_error = float(np.abs(robot.fk(qs) - _chain_fk(tree, path, qs + shift)).max())
+    if fit is exact:
+        _check_conditioning(fit, points, poses[tip], label, actuated, fk_error)
+    repair_error = 0.0
+    if fit is not exact:
+        exact_robot = robot.replace(
+            a=exact.a, d=exact.d, alpha=exact.alpha, base=exact.base, tool=exact.tool,
+            theta_offset=exact.theta_offset + exact.joint_sign * shift,
+            joint_sign=exact.joint_sign, inertials=None,
+        )
+        repair_error = float(np.abs(robot.fk(qs) - exact_robot.fk(qs)).max())
     chain_links = [base] + [tree.joints[jn].child for jn in path]
     return UrdfImport(
         robot=robot,
@@ -323,6 +387,8 @@ def import_urdf(
         links=tuple(chain_links),
         side_branches=tuple(side),
         checks=tuple(rpf_checks(robot)),
+        repair_error=repair_error,
+        fk_error=fk_error,
     )
 
 
@@ -333,6 +399,8 @@ def from_urdf(
     tip_link: str | None = None,
     name: str | None = None,
     package_paths=(),
+    repair_tol_rad: float = 0.0,
+    repair_tol_m: float = 0.0,
 ) -> Robot:
     """Import a robot from a URDF or xacro file, or URDF text.
 
@@ -348,6 +416,12 @@ def from_urdf(
         Robot name; default the URDF ``<robot name>``.
     package_paths : sequence of str or Path
         Folders searched for ``$(find PKG)`` packages of a xacro file.
+    repair_tol_rad, repair_tol_m : float
+        Default 0: the model is exact. Otherwise axes within ``repair_tol_rad`` of
+        parallel or perpendicular, and common normals shorter than ``repair_tol_m``,
+        are made exact (a file's rounded angles, e.g. 1.5708 for pi/2), so that a
+        nearly RPF file gets an RPF model; the FK then differs from the file by
+        ``import_urdf(...).repair_error``.
 
     Returns
     -------
@@ -380,4 +454,6 @@ def from_urdf(
         tip_link=tip_link,
         name=name,
         package_paths=package_paths,
+        repair_tol_rad=repair_tol_rad,
+        repair_tol_m=repair_tol_m,
     ).robot
