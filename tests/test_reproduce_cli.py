@@ -15,9 +15,8 @@ from rpf.report import ReportContext, ReportInputError, discover_sections
 
 FAST_SECTIONS = ("inverse_kinematics", "dynamics")
 """Two real sections that build in about a second each in quick mode."""
-USER_ERROR_EXIT = (1, 2)
-"""Exit status of a user error: 1 by the CLI convention of issue 10 (rpf.cli.main
-returned 2 for a ValueError before that change landed)."""
+USER_ERROR_EXIT = 1
+"""Exit status of a user error (CLI convention of issue 10)."""
 
 
 def _titles(names):
@@ -109,7 +108,7 @@ def test_ctx_progress_quiet_for_short_loops(tmp_path, capsys):
 
 
 def _assert_user_error(rc, err, *needles):
-    assert rc in USER_ERROR_EXIT
+    assert rc == USER_ERROR_EXIT
     assert "Traceback" not in err
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
