@@ -53,7 +53,7 @@ class Erratum:
     """One error found in the thesis or the paper."""
 
     where: str  # e.g. "thesis Appendix A, J11"
-    printed: str  # what the seed says
+    printed: str  # what the thesis or the paper prints
     correct: str  # what rpf implements, with the evidence
     # "error", "deliberate simplification" or "probable text-extraction artefact"
     kind: str = "error"
