@@ -224,3 +224,16 @@ def test_report_section_interoperability_quick(tmp_path):
     assert len(rows) == 2 and "FAIL" not in rows[0] and "differs" not in rows[1]
     assert "| puma560 | no (link 3) |" in text
     assert "link 3: principal moments" in text
+
+
+def test_rpf_show_lists_limits_and_inconsistent_inertia(capsys):
+    from rpf.cli import main
+
+    assert main(["show", "puma560"]) == 0
+    out = capsys.readouterr().out
+    assert "velocity limits: unknown; effort limits: unknown." in out
+    assert "inconsistent inertia: link 1:" in out
+    assert "inconsistent inertia: link 3:" in out
+    assert main(["show", "yaskawa_gp7"]) == 0
+    out = capsys.readouterr().out
+    assert "velocity limits [deg/s]: 375," in out and "inconsistent" not in out

@@ -19,7 +19,8 @@ from rpf.cli._common import (
 )
 from rpf.errors import NotRPFError
 from rpf.formats.toml_read import list_robots, load_robot, robot_path
-from rpf.formats.urdf import to_urdf
+from rpf.formats._inertia import describe as inertia_findings
+from rpf.formats.urdf import limits_text, to_urdf
 
 
 def _classify(robot) -> tuple[str, str]:
@@ -115,6 +116,9 @@ def _cmd_show(args) -> int:
     if r.coupling is not None:
         print("coupling (q = C q_motor):")
         print(r.coupling)
+    print(limits_text(r))
+    for line in inertia_findings(r):
+        print(f"inconsistent inertia: {line}")
     return 0
 
 
