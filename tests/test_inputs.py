@@ -319,3 +319,15 @@ def test_planar_trajectory_sample_count_checked_gh10(bad):
 
     with pytest.raises(ValueError, match="n_samples must be an integer in 2.."):
         case1(bad)
+
+
+def test_planar_ik_absurd_target_is_out_of_reach_gh10():
+    import warnings
+
+    from rpf.redundant import paper_design, solve_position
+
+    robot = paper_design("proposed").robot()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow warning, no solver error
+        for target in ([1e305, 0, 0], [0, 0, 1e200], [1e3, 1e3, 1e3]):
+            assert not solve_position(robot, target).reachable

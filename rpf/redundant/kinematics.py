@@ -160,6 +160,12 @@ def _plane_solutions(lengths: np.ndarray, w: complex) -> list[tuple[float, float
     return out
 
 
+FAR_OUT_FACTOR: float = 2.0
+"""Targets farther than this times the summed link lengths from joint 2 in the arm
+plane are out of reach without solving (the reach is at most the sum; the factor
+keeps a margin and avoids overflow in the polynomial for absurd targets)."""
+
+
 def solve_position(robot: Robot, position) -> PositionIK:
     """Every motor-angle set putting the end point at ``position``.
 
@@ -186,11 +192,14 @@ def solve_position(robot: Robot, position) -> PositionIK:
     lengths, offset = planar_geometry(robot)
     target = np.array(tf.check_finite(position, "position", (3,)), float)
     px, py, pz = _base_position(robot, target)
-    h2 = px * px + py * py
+    with np.errstate(over="ignore"):  # an absurd target: inf, then out of reach
+        h2 = px * px + py * py
     base_free = False
     if h2 < offset**2:
         return PositionIK(target, np.empty((0, 3)), np.empty(0))
     x_plane = np.sqrt(max(h2 - offset**2, 0.0))
+    if not np.hypot(x_plane, pz) <= FAR_OUT_FACTOR * np.abs(lengths).sum():
+        return PositionIK(target, np.empty((0, 3)), np.empty(0))  # also overflow
     if h2 == 0.0:  # zero offset and a point on the base axis: theta1 is free
         base_free = True
         branches = [(0.0, 0.0)]
