@@ -221,7 +221,9 @@ def build(ctx) -> Section:
         "both models (their D-H conventions differ, so the poses differ). 'motors' "
         "adds "
         "the reflected rotor inertia G^2 J_m qdd and viscous friction G^2 B_m qd "
-        f"(Eq. 144 with the current as input).\n\n![joint torques]({rel})\n"
+        f"(Eq. 144 with the current as input).\n\n![joint torques]({rel})\n\n"
+        "*The four torque profiles of this path; the peak table below is computed "
+        "from the same profiles.*\n"
     )
     peak = np.abs(prof.tau).max(axis=1)
     parts.append(

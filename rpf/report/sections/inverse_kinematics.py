@@ -80,7 +80,9 @@ def _irb_figure(ctx, robot) -> str:
             for i, (c, q) in enumerate(zip(sol.config, sol.q, strict=True))]
     return (md_table(["#", "A, E, W", "q1", "q2", "q3", "q4", "q5", "q6",
                       "within limits"], rows)
-            + f"\n![IRB 1400 point 1, eight configurations]({path})\n")
+            + f"\n![IRB 1400 point 1, eight configurations]({path})\n\n"
+            "*The eight solutions of the table above, drawn by "
+            "`rpf.plot.plot_ik_solutions` from the same `IKSolutions`.*\n")
 
 
 def _arcmate_point1(robot) -> str:

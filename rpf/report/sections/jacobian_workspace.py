@@ -273,7 +273,9 @@ def build(ctx) -> Section:
         figures.append(rel)
         fig_no = 6 if name == "abb_irb1400" else 7
         md.append(f"![2-3 and 1-2-3 envelopes of the {robot.name} (wrist centre), "
-                  f"cf. thesis Figure 4.{fig_no}]({rel})\n\n")
+                  f"cf. thesis Figure 4.{fig_no}]({rel})\n\n"
+                  f"*Wrist-centre envelopes of the {robot.name}: the same envelope "
+                  "objects as the 'wrist' rows of the table below.*\n\n")
     md.append("Thesis Figure 4.1 (the 2-3 envelope of an ABB IRB 6400-24, drawn with "
               "the Workspace 4 software) is not regenerated: the thesis prints "
               "neither the D-H parameters nor the joint limits of that robot, and "

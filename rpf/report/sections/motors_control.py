@@ -372,9 +372,16 @@ Worst joints ({dur:g} s runs of puma560_thesis):
 
 ![Figure 6.46]({f46})
 
+*Figure 6.46: joint positions of the `puma560_thesis` runs with `design_pi`,
+`thesis_pi` and `design_pid` loops (robot-file motors), no feed-forward: the rows
+"none" of the simulation table above.*
+
 ![signals]({sig})
 
 ![energy]({en})
+
+*Signals and energy balance of the `design_pi` run without feed-forward (its row of
+the simulation table).*
 
 With plain PI the error is the acceleration error of a type-2 loop whose crossover
 the 60 deg margin keeps below the loaded mechanical pole; the nonlinear run matches

@@ -252,6 +252,8 @@ def build(ctx) -> Section:
         fig.tight_layout()
         path = ctx.save_figure(fig, f"redundant_case{case}_joint_torques")
         figures.append(path)
+        parts.append(f"*Torques of case {case} from the same `compare_designs` "
+                     "result as the summary and claims tables below.*\n")
         parts.append(f"![Joint torques of both designs, case {case} (paper Figures "
                      f"{'10-15' if case == 1 else '20-25'})]({path})\n")
         ax = plot_redundant_motor3(cmp)
