@@ -151,3 +151,17 @@ def test_section_shows_arcmate_tables_with_printed_and_rpf_columns(section, chec
 
 def test_errata_have_a_kind(section):
     assert all(e.kind in ERRATUM_KINDS for e in section.errata)
+
+
+def test_labels_by_eqs_6_7_written_out(robot, checks):
+    """Eqs. 6-7 evaluated directly from the D-H table, not through rpf.ik."""
+    K1, K2, K3 = robot.K[:3]
+    a, d = robot.a, robot.d
+    for cols, _ in checks.values():
+        for c in cols:
+            th = robot.theta(np.deg2rad(c.printed_deg))
+            t2, t3 = th[1], th[2]
+            A = np.sign(-d[3] * K3 * np.sin(K2 * t2 + t3) - a[2] * np.cos(t2 + K2 * t3)
+                        - a[0] - a[1] * np.cos(t2))
+            E = A * np.sign(K3 * d[3] * np.cos(t3) - a[2] * np.sin(t3))
+            assert (A, E) == c.eq_label[:2]
