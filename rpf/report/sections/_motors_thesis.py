@@ -299,7 +299,10 @@ def errata(motors, printed, theses, theses_p) -> list:
                                  THESIS_TABLE_6_1["damping_Nms_rad"][3:]) + " Nms/rad",
             "the cited source (Corke and Armstrong 1994) gives "
             + ", ".join(f"{m.damping:.3g}" for m in motors[3:])
-            + " Nms/rad (misplaced decimals, 10-100x); the robot file uses these; "
+            + " Nms/rad (misplaced decimals: the printed values are "
+            + ", ".join(f"{p.damping / m.damping:.3g}"
+                        for p, m in zip(printed[3:], motors[3:], strict=True))
+            + " times larger); the robot file uses these; "
             "the thesis's own results follow from the printed values, so the "
             "report evaluates the thesis PI rule with both",
         ),
