@@ -331,3 +331,20 @@ def test_planar_ik_absurd_target_is_out_of_reach_gh10():
         warnings.simplefilter("error")  # no overflow warning, no solver error
         for target in ([1e305, 0, 0], [0, 0, 1e200], [1e3, 1e3, 1e3]):
             assert not solve_position(robot, target).reachable
+
+
+def test_paths_reject_infinite_times_and_huge_sample_counts_gh10():
+    from rpf.dynamics.trajectory import MAX_PATH_SAMPLES, spline_path
+    from rpf.sim import spline_trajectory
+
+    pts = np.zeros((3, N))
+    with pytest.raises(ValueError, match="segment_time must be a finite number"):
+        spline_path(pts, np.inf)
+    with pytest.raises(ValueError, match="MAX_PATH_SAMPLES"):
+        spline_path(pts, 1.0, MAX_PATH_SAMPLES)
+    with pytest.raises(ValueError, match="samples_per_segment must be an integer"):
+        spline_path(pts, 1.0, 2.5)
+    with pytest.raises(ValueError, match="segment_time must be a finite number"):
+        spline_trajectory(pts, segment_time=np.inf)
+    with pytest.raises(ValueError, match="points contains NaN"):
+        spline_trajectory(np.full((3, N), np.nan))

@@ -7,6 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 
 
+MAX_PATH_SAMPLES: int = 10_000_000
+"""Most samples `spline_path` evaluates (q, qd, qdd of 6 joints: about 1.4 GB)."""
+
+
 @dataclass(frozen=True)
 class JointPath:
     """A sampled joint trajectory: t (N,) [s], q, qd, qdd (N, n) [rad, /s, /s^2]."""
@@ -38,8 +42,18 @@ def spline_path(points, segment_time: float = 1.0, samples_per_segment: int = 50
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[0] < 2 or not np.isfinite(pts).all():
         raise ValueError(f"points must be (P >= 2, n) finite values, got {pts.shape}")
-    if not segment_time > 0:
-        raise ValueError(f"segment_time must be > 0 s, got {segment_time}")
+    if not 0 < segment_time < np.inf:
+        raise ValueError(f"segment_time must be a finite number > 0 s, got "
+                         f"{segment_time}")
+    if (isinstance(samples_per_segment, bool)
+            or not isinstance(samples_per_segment, int | np.integer)
+            or not 1 <= samples_per_segment
+            or samples_per_segment * (pts.shape[0] - 1) > MAX_PATH_SAMPLES):
+        raise ValueError(
+            f"samples_per_segment must be an integer >= 1 with at most "
+            f"MAX_PATH_SAMPLES = {MAX_PATH_SAMPLES} samples in all, got "
+            f"{samples_per_segment!r} for {pts.shape[0] - 1} segments"
+        )
     tp = np.arange(pts.shape[0]) * float(segment_time)
     spline = CubicSpline(tp, pts, axis=0, bc_type="clamped")
     t = np.linspace(0.0, tp[-1], (pts.shape[0] - 1) * int(samples_per_segment) + 1)

@@ -12,6 +12,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from rpf import ik
+from rpf import transforms as tf
 from rpf.robot import Robot
 
 TABLE_6_2_DEG: np.ndarray = np.array([
@@ -185,10 +186,13 @@ def spline_trajectory(points, segment_time: float = SEGMENT_TIME_S,
     segment_time``; the trajectory lasts ``hold_start + (N - 1) segment_time +
     hold_end`` seconds (10 s for the 10 points, Table 6.2 + HOME, with the defaults).
     """
-    pts = np.asarray(points, dtype=float)
+    pts = tf.check_finite(points, "points")
     if pts.ndim != 2 or pts.shape[0] < 2:
         raise ValueError(f"need >= 2 path points of shape (N, n), got {pts.shape}")
-    if not (segment_time > 0 and hold_start >= 0 and hold_end >= 0):
-        raise ValueError("segment_time must be > 0 s and the holds >= 0 s")
+    if not (0 < segment_time < np.inf and 0 <= hold_start < np.inf
+            and 0 <= hold_end < np.inf):
+        raise ValueError("segment_time must be a finite number > 0 s and the holds "
+                         f"finite and >= 0 s, got {segment_time}, {hold_start}, "
+                         f"{hold_end}")
     times = hold_start + segment_time * np.arange(pts.shape[0])
     return Trajectory(times, pts, float(times[-1] + hold_end))
