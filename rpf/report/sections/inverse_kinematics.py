@@ -111,11 +111,13 @@ def _puma(robot) -> tuple[str, list[Erratum]]:
                      f"{res['found_rad'][i]:.1e}",
                      f"{np.rad2deg(res['sum235_rad'][i]):.3f}", f"{q[i, 0]:.3f}",
                      f"{q[i, 5]:.3f}", f"{step[i - 1]:.2f}" if i else "",
-                     f"{step_c[i - 1]:.2f}" if i else ""])
+                     f"{step_c[i - 1]:.2f}" if i else "",
+                     chk.limits_text(robot, np.deg2rad(q[i]))])
     text = md_table(["point", "FK position [mm]", "IK branch",
                      "IK finds printed q [rad]",
                      "q2+q3+q5 [deg]", "q1 [deg]", "q6 printed [deg]",
-                     "orientation step, printed [deg]", "step with q6 = q1 [deg]"],
+                     "orientation step, printed [deg]", "step with q6 = q1 [deg]",
+                     "within limits"],
                     rows)
     bad = ", ".join(str(int(k)) for k in res["suspect_points"])
     dev = np.abs(np.rad2deg(res["sum235_rad"]) - 90.0).max()
