@@ -124,3 +124,35 @@ def test_urdf_file_name_changes_with_content(urdf_dir):
     b = checks.urdf_file(rpf.load_robot("puma560_thesis"), urdf_dir)
     assert a != b
     assert a == checks.urdf_file(rpf.load_robot("puma560"), urdf_dir)
+
+
+def _custom_robots():
+    """A 7-axis arm with a tilted base, a tool, offsets and signs -1, and a 1-axis."""
+    T = np.eye(4)
+    T[:3, :3] = rpf.transforms.rot_x(0.3) @ rpf.transforms.rot_z(0.7)
+    T[:3, 3] = [0.1, -0.2, 0.5]
+    body = rpf.Inertial(2.0, [0.05, 0.01, -0.02], np.diag([0.02, 0.03, 0.04]))
+    seven = rpf.Robot.from_dh(
+        "seven", a=[0, 0.3, 0, 0, 0.1, 0, 0], d=[0.3, 0, 0, 0.4, 0, 0.1, 0.05],
+        alpha=np.deg2rad([90, 0, -90, 90, -90, 90, 0]),
+        joint_sign=[1, -1, 1, -1, 1, -1, 1], theta_offset=[0.1, 0.2, 0, 0, 0, 0.3, 0],
+        base=T, tool=T, inertials=[body] * 7)
+    one = rpf.Robot.from_dh("one", a=[0.5], d=[0.1], alpha=[0.0])
+    return [seven, one]
+
+
+@pytest.mark.parametrize("k", [0, 1])
+def test_custom_robots_in_every_client(k, bullet, urdf_dir):
+    for mod in ("mujoco", "roboticstoolbox", "ikpy"):
+        pytest.importorskip(mod, reason=f"{mod} is in the interop extra")
+    robot = _custom_robots()[k]
+    results = [checks.mujoco_urdf(robot), checks.mujoco_mjcf(robot),
+               checks.pybullet_urdf(robot, bullet, urdf_dir),
+               checks.rtb_urdf(robot, urdf_dir), checks.ikpy_urdf(robot, urdf_dir)]
+    for res in results:
+        assert res.fk < checks.FK_TOL
+        assert res.contacts <= 0
+    if robot.inertials is not None:
+        for res in results[:4]:  # ikpy has no dynamics
+            assert res.mass_matrix < checks.DYN_REL_TOL
+            assert res.torque < checks.DYN_REL_TOL

@@ -339,7 +339,9 @@ def rtb_urdf(robot, directory) -> Result:
                       for f, T in ref.items()))
         if robot.inertials is None:
             continue
-        tau = arm.rne(s.q[k], s.qd[k], s.qdd[k], gravity=GRAVITY)
+        # RTB's rne does not turn gravity through the fixed world -> base_link joint
+        # (robot.base): give it in base_link's axes
+        tau = arm.rne(s.q[k], s.qd[k], s.qdd[k], gravity=robot.base[:3, :3].T @ GRAVITY)
         M = arm.inertia(s.q[k])
         M_ref, tau_ref = reference_dynamics(robot, s.q[k], s.qd[k], s.qdd[k])
         dM.append(rel(M, M_ref))
