@@ -1,6 +1,8 @@
-"""OPW parameters (Brandstoetter, Angerer, Hofbaur 2014) to the rpf D-H + K form.
+"""OPW parameters (Brandstoetter, Angerer, Hofbaur 2014) to and from the rpf D-H form.
 
-Layer 1 helper of ``Robot.from_opw``; numpy only.
+Layer 1: ``dh_from_opw`` (the helper of ``Robot.from_opw``), ``to_opw`` (OPW numbers
+of an RPF robot) and, from ``rpf.formats._opw_yaml``, the moveit_opw_kinematics_plugin
+YAML (``to_yaml``, ``from_yaml``); numpy only (PyYAML when a YAML file is read).
 """
 
 from __future__ import annotations
@@ -8,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from rpf import transforms as tf
+from rpf.formats._opw_yaml import LENGTH_KEYS, YAML_KEYS, from_yaml, to_yaml
 
 
 def opw_flange_pose(params: dict, theta_opw) -> np.ndarray:
@@ -116,13 +119,6 @@ OPW_TOL: float = 1e-9
 OPW_FK_TOL: float = 1e-9
 """Largest FK difference [m / rotation entry] of ``to_opw``'s result, checked on
 random q before it is returned."""
-YAML_KEYS: tuple[str, str, str] = (
-    "opw_kinematics_geometric_parameters",
-    "opw_kinematics_joint_offsets",
-    "opw_kinematics_joint_sign_corrections",
-)
-"""Keys of the moveit_opw_kinematics_plugin parameter YAML."""
-LENGTH_KEYS: tuple[str, ...] = ("a1", "a2", "b", "c1", "c2", "c3", "c4")
 
 
 def _no_opw(robot, why: str):
@@ -270,133 +266,12 @@ def _check_fk(robot, params: dict) -> None:
     if err > OPW_FK_TOL:
         _no_opw(robot, f"the OPW form misses the FK by {err:.3g} m")
 
-
-def _num(x: float) -> str:
-    return repr(float(np.round(x, 12)) + 0.0)
-
-
-def _angle(x: float) -> str:
-    d = float(np.rad2deg(x))
-    if abs(d - round(d, 6)) < 1e-9:
-        d = round(d, 6) + 0.0
-        return "0.0" if d == 0.0 else f"deg({d!r})"
-    return _num(x)
-
-
-def to_yaml(robot_or_params) -> str:
-    """moveit_opw_kinematics_plugin YAML of a robot (or of a `to_opw` dict).
-
-    Offsets that are whole multiples of 1e-6 deg are written ``deg(x)``, as the
-    ROS-Industrial packages publish them.
-
-    Examples
-    --------
-    >>> from rpf import load_robot
-    >>> print(to_yaml(load_robot("kuka_kr6_r700_sixx")).splitlines()[-1])
-    opw_kinematics_joint_sign_corrections: [-1, 1, 1, -1, 1, -1]
-    """
-    if isinstance(robot_or_params, dict):
-        p, name = robot_or_params, "parameters"
-    else:
-        p, name = to_opw(robot_or_params), robot_or_params.name
-    lines = [
-        f"# OPW parameters of {name}, written by rpf.opw.to_yaml",
-        "# (Brandstoetter, Angerer, Hofbaur 2014; moveit_opw_kinematics_plugin form:",
-        "#  theta_opw = sign_correction * q - joint_offset)",
-        f"{YAML_KEYS[0]}:",
-    ]
-    lines += [f"  {k}: {_num(p[k])}" for k in LENGTH_KEYS]
-    lines.append(f"{YAML_KEYS[1]}: [{', '.join(_angle(x) for x in p['offsets'])}]")
-    signs = ", ".join(str(int(s)) for s in p["sign_corrections"])
-    lines.append(f"{YAML_KEYS[2]}: [{signs}]")
-    return "\n".join(lines) + "\n"
-
-
-def _find_block(data):
-    if isinstance(data, dict):
-        if YAML_KEYS[0] in data:
-            return data
-        for value in data.values():
-            found = _find_block(value)
-            if found is not None:
-                return found
-    return None
-
-
-def _yaml_number(value, where: str) -> float:
-    import re
-
-    from rpf.errors import RobotFileError
-
-    if isinstance(value, bool):
-        raise RobotFileError(f"{where}: expected a number, got {value!r}")
-    if isinstance(value, int | float):
-        x = float(value)
-    else:
-        m = re.fullmatch(r"\s*(deg|rad)\(\s*([^()]+?)\s*\)\s*", str(value))
-        try:
-            x = float(m.group(2)) if m else float(value)
-        except (TypeError, ValueError):
-            raise RobotFileError(
-                f"{where}: expected a number or deg(x), got {value!r}"
-            ) from None
-        if m and m.group(1) == "deg":
-            x = float(np.deg2rad(x))
-    if not np.isfinite(x):
-        raise RobotFileError(f"{where}: expected a finite number, got {value!r}")
-    return x
-
-
-def from_yaml(text_or_path) -> dict:
-    """Read a moveit_opw_kinematics_plugin YAML (text or path), ``deg(x)`` included.
-
-    Returns the keyword arguments of ``Robot.from_opw`` (SI): ``a1 .. c4`` [m],
-    ``offsets`` [rad] and ``sign_corrections``.
-
-    Examples
-    --------
-    >>> p = from_yaml("opw_kinematics_geometric_parameters: {a1: 0.1, a2: 0, b: 0, "
-    ...               "c1: 0.4, c2: 0.3, c3: 0.3, c4: 0.08}\\n"
-    ...               "opw_kinematics_joint_offsets: [0, deg(-90), 0, 0, 0, 0]\\n")
-    >>> round(p["offsets"][1], 6), p["sign_corrections"]
-    (-1.570796, (1, 1, 1, 1, 1, 1))
-    """
-    from pathlib import Path
-
-    import yaml
-
-    from rpf.errors import RobotFileError
-
-    text, where = str(text_or_path), "OPW YAML text"
-    if isinstance(text_or_path, Path) or ("\n" not in text and ":" not in text):
-        path = Path(text_or_path)
-        if not path.is_file():
-            raise RobotFileError(f"{path}: no such OPW YAML file")
-        text, where = path.read_text(encoding="utf-8"), str(path)
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise RobotFileError(f"{where}: not valid YAML: {exc}") from exc
-    block = _find_block(data)
-    if block is None:
-        raise RobotFileError(f"{where}: no key {YAML_KEYS[0]!r}")
-    geo = block[YAML_KEYS[0]]
-    if not isinstance(geo, dict):
-        raise RobotFileError(f"{where}: {YAML_KEYS[0]} must be a mapping of a1 .. c4")
-    out = {}
-    for k in LENGTH_KEYS:
-        if k not in geo:
-            raise RobotFileError(f"{where}: {YAML_KEYS[0]} has no key {k!r}")
-        out[k] = _yaml_number(geo[k], f"{where}: {YAML_KEYS[0]}.{k}")
-    for key, default in ((YAML_KEYS[1], [0.0] * 6), (YAML_KEYS[2], [1] * 6)):
-        values = block.get(key, default)
-        if not isinstance(values, list) or len(values) != 6:
-            raise RobotFileError(f"{where}: {key} must be a list of 6, got {values!r}")
-        conv = [_yaml_number(x, f"{where}: {key}[{i}]") for i, x in enumerate(values)]
-        if key == YAML_KEYS[1]:
-            out["offsets"] = tuple(conv)
-        else:
-            if any(x not in (-1.0, 1.0) for x in conv):
-                raise RobotFileError(f"{where}: {key} must be -1 or 1, got {values}")
-            out["sign_corrections"] = tuple(int(x) for x in conv)
-    return out
+__all__ = [
+    "LENGTH_KEYS",
+    "YAML_KEYS",
+    "dh_from_opw",
+    "from_yaml",
+    "opw_flange_pose",
+    "to_opw",
+    "to_yaml",
+]

@@ -20,13 +20,15 @@ import numpy as np
 from rpf import transforms as tf
 from rpf.formats import _dh_fit
 from rpf.formats._rpf_checks import RpfCheck, rpf_checks
-from rpf.formats._urdf_tree import (
-    MOVABLE_TYPES,
-    UrdfImportError,
-    UrdfTree,
-    find_chain,
-    parse_tree,
+from rpf.formats import _urdf_chain as chain_mod
+from rpf.formats._urdf_chain import (
+    chain_fk,
+    check_chain,
+    coupling_matrix,
+    link_poses,
+    mimic_offsets,
 )
+from rpf.formats._urdf_tree import UrdfImportError, find_chain, parse_tree
 from rpf.robot import Robot
 
 ILL_CONDITIONED_FACTOR: float = 100.0
@@ -113,125 +115,6 @@ def _read_source(source, package_paths) -> tuple[str, str]:
     return source, "URDF text"
 
 
-def _link_poses(tree: UrdfTree, base: str) -> dict[str, np.ndarray]:
-    """Pose of every link below ``base`` in the base frame at q = 0."""
-    poses = {base: np.eye(4)}
-    stack = [base]
-    while stack:
-        link = stack.pop()
-        for jn in tree.children[link]:
-            j = tree.joints[jn]
-            poses[j.child] = poses[link] @ j.origin
-            stack.append(j.child)
-    return poses
-
-
-def _bodies(tree, chain_joints, tip):
-    """Links of each moving body (fixed-joint groups) and the side-branch joints."""
-    on_chain = set(chain_joints)
-    bodies: list[list[str]] = []
-    side: list[str] = []
-    for jn in chain_joints:
-        start = tree.joints[jn].child
-        body, stack = [], [start]
-        while stack:
-            link = stack.pop()
-            body.append(link)
-            for cj in tree.children[link]:
-                j = tree.joints[cj]
-                if j.type == "fixed":
-                    stack.append(j.child)
-                elif cj not in on_chain:
-                    side.append(cj)
-        bodies.append(body)
-    return bodies, side
-
-
-def _check_chain(tree: UrdfTree, path: list[str]) -> list[str]:
-    actuated = []
-    for jn in path:
-        j = tree.joints[jn]
-        if j.type == "fixed":
-            continue
-        where = f"{tree.source}: joint {jn!r}"
-        if j.type not in MOVABLE_TYPES:
-            raise UrdfImportError(
-                f"{where} is {j.type}; rpf imports serial chains of revolute and "
-                f"continuous joints only (choose another --base/--tip to leave it out)"
-            )
-        actuated.append(jn)
-    if not actuated:
-        raise UrdfImportError(
-            f"{tree.source}: no revolute or continuous joint between the base and "
-            f"the tip link"
-        )
-    return actuated
-
-
-def _coupling(tree: UrdfTree, actuated: list[str]):
-    """Coupling matrix (n, m) of ``<mimic>`` joints on the chain, or None.
-
-    A mimic joint's rpf value is ``multiplier * q_driver``; its URDF offset goes into
-    the D-H offset and its limits, so FK stays the URDF's.
-    """
-    mimics = [jn for jn in actuated if tree.joints[jn].mimic is not None]
-    if not mimics:
-        return None
-    drivers = [jn for jn in actuated if tree.joints[jn].mimic is None]
-    C = np.zeros((len(actuated), len(drivers)))
-    for i, jn in enumerate(actuated):
-        factor, name, seen = 1.0, jn, {jn}
-        while tree.joints[name].mimic is not None:
-            factor *= tree.joints[name].mimic_multiplier
-            name = tree.joints[name].mimic
-            if name in seen or name not in actuated:
-                why = "a cycle of <mimic> joints" if name in seen else (
-                    f"joint {name!r}, which is not on the chain")
-                raise UrdfImportError(
-                    f"{tree.source}: joint {jn!r} on the chain mimics {why}; rpf "
-                    f"couples chain joints to chain joints only"
-                )
-            seen.add(name)
-        if factor == 0.0:
-            raise UrdfImportError(
-                f"{tree.source}: joint {jn!r} <mimic>: multiplier 0 locks the joint"
-            )
-        C[i, drivers.index(name)] = factor
-    return C
-
-
-def _mimic_offsets(tree: UrdfTree, actuated: list[str]) -> np.ndarray:
-    """URDF value minus rpf value of each chain joint (0 unless a mimic offset)."""
-    out = np.zeros(len(actuated))
-    for i, jn in enumerate(actuated):
-        name, factor = jn, 1.0
-        while tree.joints[name].mimic is not None:
-            out[i] += factor * tree.joints[name].mimic_offset
-            factor *= tree.joints[name].mimic_multiplier
-            name = tree.joints[name].mimic
-    return out
-
-
-def _chain_fk(tree: UrdfTree, path: list[str], q_urdf: np.ndarray) -> np.ndarray:
-    """The URDF's own transform base -> tip for joint values (N, n) (Rodrigues)."""
-    N = q_urdf.shape[0]
-    T = np.broadcast_to(np.eye(4), (N, 4, 4)).copy()
-    k = 0
-    for jn in path:
-        j = tree.joints[jn]
-        T = T @ j.origin
-        if j.type == "fixed":
-            continue
-        u = j.axis
-        K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
-        s, c = np.sin(q_urdf[:, k]), np.cos(q_urdf[:, k])
-        R = np.eye(4) + np.zeros((N, 4, 4))
-        R[:, :3, :3] += s[:, None, None] * K + (1.0 - c)[:, None, None] * (K @ K)
-        T = T @ R
-        k += 1
-    return T
-
-
 def _check_conditioning(fit, points, T_tip, label, names, fk_error) -> None:
     size = max(float(np.linalg.norm(np.vstack([points, T_tip[:3, 3]]), axis=1).max()),
                1e-3)
@@ -282,8 +165,8 @@ def import_urdf(
     text, label = _read_source(source, package_paths)
     tree = parse_tree(text, label)
     base, tip, path = find_chain(tree, base_link, tip_link)
-    actuated = _check_chain(tree, path)
-    poses = _link_poses(tree, base)
+    actuated = check_chain(tree, path)
+    poses = link_poses(tree, base)
     points, dirs = [], []
     for jn in actuated:
         j = tree.joints[jn]
@@ -314,16 +197,16 @@ def import_urdf(
             JointLimitWarning,
             stacklevel=3,
         )
-    coupling = _coupling(tree, actuated)
-    shift = _mimic_offsets(tree, actuated)
+    coupling = coupling_matrix(tree, actuated)
+    shift = mimic_offsets(tree, actuated)
     lower = np.asarray(lower, dtype=float) - shift
     upper = np.asarray(upper, dtype=float) - shift
     theta_offset = fit.theta_offset + fit.joint_sign * shift
-    bodies, side = _bodies(tree, actuated, tip)
+    groups, side = chain_mod.bodies(tree, actuated, tip)
     inertials = None
-    if any(tree.links[link] is not None for body in bodies for link in body):
+    if any(tree.links[link] is not None for body in groups for link in body):
         inertials = []
-        for i, body in enumerate(bodies):
+        for i, body in enumerate(groups):
             T_inv = tf.invert_pose(fit.frames[i + 1])
             parts = [
                 _dh_fit.inertial_in_frame(
@@ -366,7 +249,7 @@ def import_urdf(
     if coupling is not None:
         qa = rng.uniform(-1.0, 1.0, (REPAIR_SAMPLES, coupling.shape[1]))
         qs = qa @ coupling.T
-    fk_error = float(np.abs(robot.fk(qs) - _chain_fk(tree, path, qs + shift)).max())
+    fk_error = float(np.abs(robot.fk(qs) - chain_fk(tree, path, qs + shift)).max())
     if fit is exact:
         _check_conditioning(fit, points, poses[tip], label, actuated, fk_error)
     repair_error = 0.0
