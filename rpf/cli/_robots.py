@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -45,7 +46,9 @@ def robots_markdown() -> str:
         "|---|---|---|---|---|---|---|---|",
     ]
     for name in list_robots():
-        r = load_robot(name)
+        with warnings.catch_warnings():  # a listing: data warnings belong to 'show'
+            warnings.simplefilter("ignore")
+            r = load_robot(name)
         kind, K = _classify(r)
         src = r.source.replace("|", "/")
         lines.append(
@@ -63,7 +66,10 @@ def _cmd_robots(args) -> int:
     if args.markdown:
         sys.stdout.write(robots_markdown())
         return 0
-    rows, robots = [], [load_robot(name) for name in list_robots()]
+    with warnings.catch_warnings():  # a listing: data warnings belong to 'show'
+        warnings.simplefilter("ignore")
+        robots = [load_robot(name) for name in list_robots()]
+    rows = []
     for name, r in zip(list_robots(), robots, strict=True):
         kind, K = _classify(r)
         src = r.source if len(r.source) <= 50 else r.source[:47] + "..."
