@@ -41,6 +41,8 @@ CHROMIUM_ARGS = [
 ROBOT = "puma560"
 TIMEOUT_MS = 20_000
 """Generous wait for page updates: 2 shared cores, software WebGL."""
+LOAD_TIMEOUT_MS = 60_000
+"""Wait for the first page load (the first software-WebGL frame is the slow part)."""
 
 ARM_PIXEL_FRACTION = 0.002
 """The arm's orange links cover at least this share of the 3-D view's pixels (about
@@ -84,12 +86,23 @@ def browser():
 
 @pytest.fixture(scope="module")
 def page(browser, studio):
-    pg = browser.new_page(viewport={"width": 1280, "height": 800})
+    pg = browser.new_page(viewport=VIEWPORT)
     pg.set_default_timeout(TIMEOUT_MS)
-    pg.goto(studio.url)
-    pg.get_by_text(studio.state.robot.name).first.wait_for()
+    pg.goto(studio.url, timeout=LOAD_TIMEOUT_MS)
+    pg.get_by_text(studio.state.robot.name).first.wait_for(timeout=LOAD_TIMEOUT_MS)
+    _dismiss_notices(pg)
     yield pg
     pg.close()
+
+
+def _dismiss_notices(page) -> None:
+    """Close the "software WebGL" notice, if shown, so it hides no pixels."""
+    notice = page.get_by_text("Software WebGL rendering detected").first
+    try:
+        notice.wait_for(timeout=5000)
+        page.locator(".mantine-Notification-closeButton").first.click(timeout=5000)
+    except sync_api.TimeoutError:
+        pass  # a machine with a GPU shows no notice
 
 
 def _tab(page, name):
@@ -105,9 +118,9 @@ def _wait(predicate, what: str, timeout: float = TIMEOUT_MS / 1000):
     raise AssertionError(f"timed out waiting for {what}")
 
 
-VIEW_CLIP = {"x": 300, "y": 160, "width": 570, "height": 620}
-"""Part of the 1280 x 800 page with the robot: right of the software-WebGL notice and
-the axes widget, left of the GUI panel."""
+VIEWPORT = {"width": 1100, "height": 720}
+VIEW_CLIP = {"x": 160, "y": 120, "width": 530, "height": 560}
+"""Part of the page with the robot: right of the axes widget, left of the GUI panel."""
 
 
 def _view_pixels(page) -> np.ndarray:
@@ -180,7 +193,8 @@ def _branch_rows(page) -> list[list[str]]:
 def test_target_shows_the_eight_labelled_branches(page, studio, shots):
     state = studio.state
     robot = state.robot
-    state.set_q(np.deg2rad([20, 40, -150, 10, 30, 40]))  # a pose with all 8 branches
+    for slider, v in zip(studio.sliders, [20, 40, -150, 10, 30, 40], strict=True):
+        slider.value = float(v)  # a pose with all eight branches
     q = state.q.copy()
     _tab(page, "Inverse kinematics")
     page.get_by_role("button", name="Target at current pose").click()
@@ -241,7 +255,7 @@ def test_invalid_dh_entry_shows_a_message_and_the_server_keeps_serving(page, stu
     box.press("Enter")
     msg = "error: joint 2 a_mm: 'abc' is not a number"
     page.get_by_text(msg).first.wait_for()
-    page.screenshot(path=shots / "studio_define_error.png")
+    page.screenshot(path=shots / "studio_define.png")
     assert studio.state.robot.a[1] == rpf.load_robot(ROBOT).a[1]
     with urllib.request.urlopen(studio.url, timeout=30) as resp:
         assert resp.status == 200
@@ -279,11 +293,11 @@ def test_browser_disconnect_and_reconnect(page, browser, studio):
     pose = f"xyz [mm]: {_fmt(1000 * state.flange_pose()[:3, 3])}"
     page.close()
     _wait(lambda: len(studio.server.get_clients()) == 0, "the client to disconnect")
-    again = browser.new_page(viewport={"width": 1280, "height": 800})
+    again = browser.new_page(viewport=VIEWPORT)
     again.set_default_timeout(TIMEOUT_MS)
     try:
-        again.goto(studio.url)
-        again.get_by_text(state.robot.name).first.wait_for()
+        again.goto(studio.url, timeout=LOAD_TIMEOUT_MS)
+        again.get_by_text(state.robot.name).first.wait_for(timeout=LOAD_TIMEOUT_MS)
         _wait(lambda: len(studio.server.get_clients()) == 1, "the new client")
         _tab(again, "Move")
         assert _pose_text(again) == pose  # the session state survived

@@ -74,8 +74,9 @@ class Scene:
         reach = float(np.abs(robot.a).sum() + np.abs(robot.d).sum())
         base = robot.base[:3, 3]
         cam = self.server.initial_camera
-        cam.look_at = base + np.array([0.0, 0.0, 0.4 * reach])
-        cam.position = base + reach * np.array([1.3, -1.3, 1.0])
+        # look right of the base: the GUI panel covers the right of the page
+        cam.look_at = base + reach * np.array([0.3, 0.3, 0.4])
+        cam.position = base + reach * np.array([1.1, -1.1, 0.85])
 
     def show_arm(self, q) -> None:
         """Move the arm to the slider coordinates q [rad]."""
@@ -113,9 +114,12 @@ class Scene:
                 mesh.color = color
             lab = self.ghost_labels[i]
             lab.text = b.label if b.status == "valid" else f"{b.label} ({b.status})"
-            # label at the elbow (D-H frame 3), the W twins one line apart
-            p = robot.fk_frames(b.q)[3][:3, 3]
-            lab.position = p + np.array([0.0, 0.0, 0.05 * (b.config[2] < 0)])
+            # label at the elbow (D-H frame 3), one quadrant per (A, W): the W twins
+            # share the elbow and the A pairs may nearly do, E pairs are far apart
+            lab.position = robot.fk_frames(b.q)[3][:3, 3]
+            lab.anchor = {(1, 1): "bottom-left", (1, -1): "top-left",
+                          (-1, 1): "bottom-right", (-1, -1): "top-right"}[
+                              (b.config[0], b.config[2])]
 
     def show_target(self, T, visible: bool = True) -> None:
         """Place the target gizmo at pose T [m]."""
