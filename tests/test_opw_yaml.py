@@ -131,3 +131,24 @@ def test_from_yaml_bad_input_names_the_key(text, match):
 def test_from_yaml_missing_file():
     with pytest.raises(RobotFileError, match="no such OPW YAML file"):
         opw.from_yaml("does_not_exist.yaml")
+
+
+OPW_LIBRARY = [
+    s for s in rpf.list_robots()
+    if "[opw]" in rpf.formats.toml_read.robot_path(s).read_text(encoding="utf-8")
+]
+"""Library files written in OPW form (their [opw] tables are the published sets)."""
+
+
+@pytest.mark.parametrize("name", OPW_LIBRARY)
+def test_to_opw_inverts_the_opw_files_of_the_library(name):
+    import tomllib
+
+    raw = tomllib.loads(rpf.formats.toml_read.robot_path(name).read_text("utf-8"))
+    table = raw["opw"]
+    p = opw.to_opw(rpf.load_robot(name))
+    for key in opw.LENGTH_KEYS:
+        assert abs(p[key] - table[f"{key}_mm"] / 1000.0) < ATOL_SAME, key
+    offsets = np.deg2rad(table.get("offsets_deg", [0.0] * 6))
+    assert _wrapped(p["offsets"], offsets).max() < ATOL_SAME
+    assert p["sign_corrections"] == tuple(table.get("sign_corrections", [1] * 6))
