@@ -74,4 +74,5 @@ def test_reproduce_robot_models_section(tmp_path, capsys):
     pngs = list((tmp_path / "figures").glob("robot_*_home.png"))
     assert len(pngs) == 6
     html = (tmp_path / "report.html").read_text()
-    assert html.count("data:image/png;base64,") == len(pngs)
+    every_png = list((tmp_path / "figures").glob("*.png"))  # also thesis Figure 2.4
+    assert html.count("data:image/png;base64,") == len(every_png) >= len(pngs)
