@@ -48,7 +48,8 @@ def to_yaml(robot_or_params) -> str:
     else:
         p, name = to_opw(robot_or_params), robot_or_params.name
     lines = [
-        f"# OPW parameters of {name}, written by rpf.opw.to_yaml",
+        f"# OPW parameters of {' '.join(str(name).split())}, written by "
+        "rpf.opw.to_yaml",
         "# (Brandstoetter, Angerer, Hofbaur 2014; moveit_opw_kinematics_plugin form:",
         "#  theta_opw = sign_correction * q - joint_offset)",
         f"{YAML_KEYS[0]}:",
@@ -116,7 +117,10 @@ def from_yaml(text_or_path) -> dict:
     from rpf.errors import RobotFileError
 
     text, where = str(text_or_path), "OPW YAML text"
-    if isinstance(text_or_path, Path) or ("\n" not in text and ":" not in text):
+    one_line = "\n" not in text
+    if isinstance(text_or_path, Path) or (one_line and (
+            ":" not in text or Path(text).suffix in (".yaml", ".yml")
+            or Path(text).is_file())):
         path = Path(text_or_path)
         if not path.is_file():
             raise RobotFileError(f"{path}: no such OPW YAML file")
