@@ -437,6 +437,8 @@ def test_check_writable(tmp_path):
     assert existing.read_text() == "keep"
     with pytest.raises(ValueError, match="it is a folder"):
         check_writable(tmp_path)
+    with pytest.raises(ValueError, match="the path is empty"):
+        check_writable("")
     with pytest.raises(ValueError, match="does not exist"):
         check_writable(tmp_path / "no" / "x.txt")
     assert check_writable(tmp_path / "new_dir" / "sub", directory=True)

@@ -125,6 +125,9 @@ def check_writable(path, flag: str = "-o/--out", *, directory: bool = False) -> 
     def fail(reason: str):
         raise OutputPathError(f"cannot write {flag} {str(path)!r}: {reason}")
 
+    if not os.fspath(path).strip():
+        fail("the path is empty")
+
     if directory:
         if p.exists() and not p.is_dir():
             fail("it is a file, not a folder")

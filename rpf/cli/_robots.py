@@ -129,7 +129,7 @@ def _cmd_show(args) -> int:
 
 
 def _cmd_urdf(args) -> int:
-    out = args.out or "-"
+    out = "-" if args.out is None else args.out
     check_writable(out)
     text = to_urdf(load_robot(args.robot))
     if out == "-":
