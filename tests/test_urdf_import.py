@@ -165,3 +165,50 @@ def test_from_urdf_custom_base_and_tip(rng):
         ).homogeneous
         np.testing.assert_allclose(res.robot.fk(q), T, atol=ATOL_FK)
     assert not res.robot.is_rpf
+
+
+def test_from_urdf_fixed_children_inertials_merged_like_pinocchio(rng):
+    """Extra masses on fixed child links (rotated, offset) are merged into the body."""
+    text = (DATA / "urdf" / "kr16_2.urdf").read_text(encoding="utf-8")
+    extra = (
+        '<link name="motor_a3"><inertial><origin xyz="0.1 -0.2 0.05" '
+        'rpy="0.3 -0.4 1.1"/><mass value="7.5"/><inertia ixx="0.3" ixy="0.01" '
+        'ixz="-0.02" iyy="0.2" iyz="0.03" izz="0.25"/></inertial></link>'
+        '<joint name="motor_a3_mount" type="fixed"><parent link="link_2"/>'
+        '<child link="motor_a3"/><origin xyz="0.3 0.1 -0.1" rpy="0.5 0.2 -0.7"/>'
+        '</joint>'
+        '<link name="sensor"><inertial><origin xyz="0 0 0.02"/><mass value="1.2"/>'
+        '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.02"/>'
+        '</inertial></link><joint name="sensor_mount" type="fixed">'
+        '<parent link="tool0"/><child link="sensor"/><origin xyz="0 0 0.05"/></joint>'
+    )
+    text = text.replace("<!-- END JOINTS -->", extra)
+    res = import_urdf(text)
+    robot = res.robot
+    model = pin.buildModelFromXML(text)
+    data = model.createData()
+    assert robot.inertials[1].mass == pytest.approx(9.5)
+    for _ in range(5):
+        q = rng.uniform(robot.lower, robot.upper)
+        qd, qdd = rng.normal(0.0, 1.0, (2, 6))
+        qp = _pin_q(model, res.joints, q)
+        M_pin = pin.crba(model, data, qp)
+        M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+        tau_pin = pin.rnea(model, data, qp, qd, qdd)
+        M = rpf.dynamics.mass_matrix(robot, q)
+        tau = rpf.dynamics.inverse_dynamics(robot, q, qd, qdd)
+        assert np.abs(M - M_pin).max() <= RTOL_DYN * np.abs(M_pin).max()
+        assert np.abs(tau - tau_pin).max() <= RTOL_DYN * np.abs(tau_pin).max()
+
+
+def test_from_urdf_xacro_expansion_fk_equals_pinocchio(rng):
+    from rpf.formats.xacro import expand
+
+    xacro = DATA / "xacro" / "kuka_kr6_support" / "urdf" / "kr6r700sixx.xacro"
+    text = expand(xacro)
+    res = import_urdf(xacro)
+    model = pin.buildModelFromXML(text)
+    data = model.createData()
+    for q in rng.uniform(res.robot.lower, res.robot.upper, (N_Q, 6)):
+        T_pin = _pin_fk(model, data, res.tip_link, _pin_q(model, res.joints, q))
+        np.testing.assert_allclose(res.robot.fk(q), T_pin, atol=ATOL_FK)
