@@ -13,9 +13,11 @@ import math
 import numpy as np
 
 from rpf import transforms as tf
+from rpf._jit import kernels as _kernels
 from rpf.ik._config import labels_theta
 from rpf.ik._steps import MATH, NUMPY, arm, branch, in_frame1, twin, wrist_centre
 from rpf.ik._params import QConstants, _Params, _params
+from rpf.ik._polish import polish_rows
 from rpf.ik._types import BRANCHES, IKSolutions
 from rpf.robot import Robot
 
@@ -336,21 +338,31 @@ def solve(robot: Robot, T, config=None, q_seed=None) -> IKSolutions:
     (4, True)
     """
     P = _params(robot)
-    rows = _pose_rows(T)
-    if rows is None:
-        T = tf.check_pose(T, "T")
-        if T.shape != (4, 4):
-            raise ValueError(
-                f"T must have shape (4, 4), got {T.shape}; use solve_batch")
-    if rows is None or P.base_inv is not None or P.tool_inv is not None:
-        rows = _to_frame0(P, T).tolist()
-    q, valid, sing = _solve_rows(P, rows, _refs(P, q_seed, ()))
+    refs = _refs(P, q_seed, ())
+    jit = _kernels("rpf.ik._jit")  # the compiled kernel: the same rows, bit for bit
+    fast = None if jit is None else jit.one(P, T, refs)
+    if fast is not None:
+        q, valid, sing = fast
+    else:
+        rows = _pose_rows(T)
+        if rows is None:
+            T = tf.check_pose(T, "T")
+            if T.shape != (4, 4):
+                raise ValueError(
+                    f"T must have shape (4, 4), got {T.shape}; use solve_batch")
+        if rows is None or P.base_inv is not None or P.tool_inv is not None:
+            rows = _to_frame0(P, T).tolist()
+        q, valid, sing = _solve_rows(P, rows, refs)
+    if P.polish is not None:
+        q, valid, sing = (v[0] for v in polish_rows(
+            P, np.asarray(T, dtype=float)[None], q[None], valid, sing))
+        valid, sing = valid.tolist(), sing.tolist()
     valid, sing, cfg = _bool_row(valid), _bool_row(sing), BRANCHES.copy()
     if config is not None:
         i = _branch_index(config)
         row = slice(i, i + 1)
         q, valid, sing, cfg = q[row], valid[row], sing[row], cfg[row]
-    return IKSolutions(q, valid, cfg, sing)
+    return IKSolutions(q, valid, cfg, sing, P.polish is not None)
 
 
 def solve_batch(robot: Robot, T, q_seed=None) -> IKSolutions:
@@ -380,20 +392,29 @@ def solve_batch(robot: Robot, T, q_seed=None) -> IKSolutions:
     (5, 8, 6)
     """
     P = _params(robot)
-    T = tf.check_pose(T, "T")
-    if T.ndim != 3:
-        raise ValueError(f"T must have shape (N, 4, 4), got {T.shape}; use solve")
-    N = T.shape[0]
-    refs = _refs(P, q_seed, (N,))
-    theta, valid, sing, check, defer = _theta_branches(P, _to_frame0(P, T), refs)
-    q = _q_from_theta(theta, P.q_batch)
-    q[~valid] = np.nan
-    refs = [np.broadcast_to(v, (N,)) for v in refs]
-    for i in np.flatnonzero(defer | check).tolist():
-        if defer[i]:  # the scalar kernel of solve, on the same frame-0 pose
-            rows = _to_frame0(P, T[i]).tolist()
-            q[i], valid[i], sing[i] = _solve_rows(
-                P, rows, tuple(float(v[i]) for v in refs))
-        else:
-            q[i], valid[i], sing[i] = _settle(P, q[i], valid[i], sing[i])
-    return IKSolutions(q, valid, BRANCHES.copy(), sing)
+    jit = _kernels("rpf.ik._jit")  # the compiled kernel: the rows of solve, exactly
+    fast = None
+    if jit is not None and isinstance(T, np.ndarray) and T.ndim == 3:
+        fast = jit.batch(P, T, _refs(P, q_seed, (T.shape[0],)))
+    if fast is not None:
+        q, valid, sing = fast
+    else:
+        T = tf.check_pose(T, "T")
+        if T.ndim != 3:
+            raise ValueError(f"T must have shape (N, 4, 4), got {T.shape}; use solve")
+        N = T.shape[0]
+        refs = _refs(P, q_seed, (N,))
+        theta, valid, sing, check, defer = _theta_branches(P, _to_frame0(P, T), refs)
+        q = _q_from_theta(theta, P.q_batch)
+        q[~valid] = np.nan
+        refs = [np.broadcast_to(v, (N,)) for v in refs]
+        for i in np.flatnonzero(defer | check).tolist():
+            if defer[i]:  # the scalar kernel of solve, on the same frame-0 pose
+                rows = _to_frame0(P, T[i]).tolist()
+                q[i], valid[i], sing[i] = _solve_rows(
+                    P, rows, tuple(float(v[i]) for v in refs))
+            else:
+                q[i], valid[i], sing[i] = _settle(P, q[i], valid[i], sing[i])
+    if P.polish is not None:
+        q, valid, sing = polish_rows(P, T, q, valid, sing)
+    return IKSolutions(q, valid, BRANCHES.copy(), sing, P.polish is not None)

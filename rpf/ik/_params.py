@@ -22,6 +22,12 @@ from rpf.robot import Robot
 DEGENERATE_LENGTH_M: float = 1e-12
 """|a2| or sqrt(a3^2 + d4^2) [m] below this: the position IK is degenerate."""
 
+NEAR_SEED_SLACK: float = 10.0
+"""For a near-RPF arm, the nominal model's reach slack grows by this many times the
+arm's deviation (largest twist deviation * L + largest wrist offset) [m]: the
+exact arm reaches poses up to about one deviation beyond the nominal workspace,
+so these poses get seeds too (a seed whose polish fails is dropped)."""
+
 _NUMERIC_HINT = "use rpf.ik.solve_numeric(robot, T, q0) for this arm"
 
 
@@ -96,6 +102,7 @@ class _Params:
     tool_inv: np.ndarray | None
     q_batch: QConstants  # for theta (N, 8, 6): (6,) arrays and floats
     q_single: QConstants  # for theta (8, 6): (8, 6) arrays (no broadcasting cost)
+    polish: Robot | None  # the exact near-RPF arm whose rows are polished, or None
 
 
 _CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -114,6 +121,13 @@ def _params(robot: Robot) -> _Params:
     except NotRPFError as exc:
         msg = str(exc) if "solve_numeric" in str(exc) else f"{exc}; {_NUMERIC_HINT}"
         raise type(exc)(f"closed-form IK needs an RPF arm: {msg}") from exc
+    P = _build(robot.nearest_rpf(), K, robot if robot.is_near_rpf else None)
+    _CACHE[robot] = P
+    return P
+
+
+def _build(robot: Robot, K: tuple[float, ...], polish: Robot | None) -> _Params:
+    """The numbers of an exact RPF arm (the nearest one of a near-RPF arm)."""
     a = [float(v) for v in robot.a]
     d = [float(v) for v in robot.d]
     rho = float(np.hypot(a[2], d[3]))
@@ -130,6 +144,10 @@ def _params(robot: Robot) -> _Params:
                    + np.linalg.norm(robot.base[:3, 3])
                    + np.linalg.norm(robot.tool[:3, 3]))
     tol = REACH_TOL_REL * length
+    if polish is not None:  # seeds also for poses the nominal arm just misses
+        dev = (np.abs(tf.wrap_to_pi(polish.alpha - robot.alpha)).max() * length
+               + np.abs([polish.a[3], polish.a[4], polish.d[4]]).max())
+        tol += NEAR_SEED_SLACK * float(dev)
     r2_min = -D * D if abs(D) <= tol else -tol * (2.0 * abs(D) - tol)
     w_sum, w_dif = abs(a[1] + rho), abs(a[1] - rho)
     base_inv = None if np.array_equal(robot.base, eye) else tf.invert_pose(robot.base)
@@ -160,6 +178,6 @@ def _params(robot: Robot) -> _Params:
         offset1=float(offset[0]), sign1=float(sign[0]),
         a3=a[2], K3d4=K3 * d[3],
         base_inv=base_inv, tool_inv=tool_inv, q_batch=q_batch, q_single=q_single,
+        polish=polish,
     )
-    _CACHE[robot] = P
     return P

@@ -106,12 +106,18 @@ class IKSolutions:
     wrist_singular : ndarray of bool, shape (8,) or (N, 8)
         True where theta5 = 0 or pi: theta4 then holds the reference value (the
         seed's q4, else q4 = 0) or its flip twin, and theta6 carries the rest.
+        For a polished result: the nominal model's wrist was degenerate there.
+    polished : bool
+        True when the robot is near-RPF: the rows are the nearest RPF model's
+        closed-form branches, each polished by Newton on the exact chain to
+        ``POLISH_TOL_M`` / ``POLISH_TOL_RAD`` (unconverged branches are NaN).
     """
 
     q: np.ndarray
     valid: np.ndarray
     config: np.ndarray
     wrist_singular: np.ndarray
+    polished: bool = False
 
     def __post_init__(self):
         for name in ("q", "valid", "config", "wrist_singular"):
@@ -135,7 +141,7 @@ class IKSolutions:
             raise TypeError("only a batch result can be indexed")
         return IKSolutions(
             self.q[i].copy(), self.valid[i].copy(), self.config.copy(),
-            self.wrist_singular[i].copy(),
+            self.wrist_singular[i].copy(), self.polished,
         )
 
     def __len__(self) -> int:
