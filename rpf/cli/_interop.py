@@ -2,37 +2,20 @@
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
-from rpf.cli._common import add_robot_argument
+from rpf.cli._common import (
+    add_out_argument,
+    add_quiet_argument,
+    add_robot_argument,
+    check_writable,
+)
 from rpf.formats.toml_read import load_robot
 
 
-def _check_writable(path) -> Path:
-    """The output path, after checking that it can be written (ValueError if not)."""
-    try:
-        from rpf.cli._common import check_writable as shared
-    except ImportError:
-        shared = None
-    if shared is not None:
-        shared(path)
-        return Path(path)
-    path = Path(path)
-    parent = path.parent if str(path.parent) else Path(".")
-    if path.is_dir():
-        raise ValueError(f"-o/--out {path} is a folder; give a file name")
-    if not parent.is_dir():
-        raise ValueError(f"-o/--out {path}: folder {parent} does not exist")
-    if not os.access(parent, os.W_OK) or (path.exists()
-                                          and not os.access(path, os.W_OK)):
-        raise ValueError(f"-o/--out {path} is not writable")
-    return path
-
-
 def _emit(text: str, out, quiet: bool) -> int:
-    if out is None:
+    if out in (None, "-"):
         sys.stdout.write(text)
         return 0
     Path(out).write_text(text, encoding="utf-8")
@@ -44,8 +27,9 @@ def _emit(text: str, out, quiet: bool) -> int:
 def _cmd_mjcf(args) -> int:
     from rpf.formats.mjcf import to_mjcf
 
-    out = _check_writable(args.out) if args.out else None
-    return _emit(to_mjcf(load_robot(args.robot)), out, args.quiet)
+    if args.out:
+        check_writable(args.out)
+    return _emit(to_mjcf(load_robot(args.robot)), args.out, args.quiet)
 
 
 def _cmd_srdf(args) -> int:
@@ -53,9 +37,10 @@ def _cmd_srdf(args) -> int:
 
     if args.samples < 1:
         raise ValueError(f"--samples must be a positive integer, got {args.samples}")
-    out = _check_writable(args.out) if args.out else None
+    if args.out:
+        check_writable(args.out)
     text = to_srdf(load_robot(args.robot), samples=args.samples, seed=args.seed)
-    return _emit(text, out, args.quiet)
+    return _emit(text, args.out, args.quiet)
 
 
 def register(subparsers) -> None:
@@ -64,19 +49,17 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "mjcf", help="write the MJCF (MuJoCo) model of a robot, with its motors")
     add_robot_argument(p)
-    p.add_argument("-o", "--out", metavar="PATH",
-                   help="output file (default: standard output)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
+    add_out_argument(p, "output file (default: standard output)")
+    add_quiet_argument(p)
     p.set_defaults(func=_cmd_mjcf)
     p = subparsers.add_parser(
         "srdf", help="write the SRDF (MoveIt) of a robot's URDF: group, named "
         "configurations, disabled collision pairs")
     add_robot_argument(p)
-    p.add_argument("-o", "--out", metavar="PATH",
-                   help="output file (default: standard output)")
+    add_out_argument(p, "output file (default: standard output)")
     p.add_argument("--samples", type=int, default=SAMPLES, metavar="N",
                    help=f"random configurations of the never-colliding search "
                    f"(default {SAMPLES}, MoveIt's)")
     p.add_argument("--seed", type=int, default=SEED, help="seed of those samples")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
+    add_quiet_argument(p)
     p.set_defaults(func=_cmd_srdf)
