@@ -125,3 +125,25 @@ def test_cli_mjcf_writes_file(tmp_path, capsys):
     assert model.nu == 6
     assert main(["mjcf", "abb_irb1400"]) == 0
     assert "<mujoco" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("name", MOTOR_DYNAMIC)
+def test_mjcf_forward_dynamics_matches_rpf_with_armature_and_damping(name, rng):
+    """A MuJoCo simulation of the MJCF steps with rpf's motor-coupled dynamics:
+    mj_forward's qacc for motor torques u equals rpf.dynamics.forward_dynamics with
+    joint torques G u, armature and motor friction."""
+    robot = rpf.load_robot(name)
+    model = mujoco.MjModel.from_xml_string(rpf.to_mjcf(robot))
+    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT
+                                  | mujoco.mjtDisableBit.mjDSBL_LIMIT)
+    data = mujoco.MjData(model)
+    gear = model.actuator_gear[:, 0]
+    for _ in range(3):
+        q = rng.uniform(robot.lower, robot.upper)
+        qd = rng.normal(size=robot.n)
+        u = rng.uniform(-0.2, 0.2, robot.n)  # motor torques [N m]
+        data.qpos[:], data.qvel[:], data.ctrl[:] = q, qd, u
+        mujoco.mj_forward(model, data)
+        expected = rpf.dynamics.forward_dynamics(robot, q, qd, gear * u,
+                                                 armature=True, damping=True)
+        assert checks.rel(data.qacc, expected) < checks.DYN_REL_TOL
