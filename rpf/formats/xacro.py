@@ -76,7 +76,7 @@ class _Finder:
             f"{self.file}: $(find {pkg}): no package.xml naming {pkg!r} was found in "
             f"package_paths {searched} or in the {MAX_UP_LEVELS} folders above the "
             f"file (and their sub-folders); pass the folder that holds {pkg} in "
-            f"package_paths"
+            f"package_paths (rpf import --package-path DIR)"
         )
         raise self.error
 
