@@ -156,3 +156,36 @@ def test_custom_robots_in_every_client(k, bullet, urdf_dir):
         for res in results[:4]:  # ikpy has no dynamics
             assert res.mass_matrix < checks.DYN_REL_TOL
             assert res.torque < checks.DYN_REL_TOL
+
+
+def _fat_collisions(text: str, factor: float = 4.0) -> str:
+    """The URDF with every collision cylinder's radius multiplied by ``factor``."""
+    import re
+
+    def grow(m):
+        block = m.group(0)
+        return re.sub(r'radius="([^"]+)"',
+                      lambda r: f'radius="{float(r.group(1)) * factor!r}"', block)
+
+    return re.sub(r"<collision>.*?</collision>", grow, text, flags=re.S)
+
+
+def test_contact_checks_can_fail(bullet, tmp_path):
+    """The self-contact checks see contacts when the cylinders do overlap."""
+    mujoco = pytest.importorskip("mujoco", reason="MuJoCo is in the interop extra")
+    import pybullet as p
+
+    text = _fat_collisions(rpf.to_urdf(rpf.load_robot("abb_irb1400")))
+    model = mujoco.MjModel.from_xml_string(text)
+    data = mujoco.MjData(model)
+    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_FILTERPARENT)
+    mujoco.mj_forward(model, data)
+    assert data.ncon > 0
+    path = tmp_path / "fat.urdf"
+    path.write_text(text, encoding="utf-8")
+    p.resetSimulation(physicsClientId=bullet)
+    body = p.loadURDF(str(path), useFixedBase=True, physicsClientId=bullet,
+                      flags=p.URDF_USE_SELF_COLLISION
+                      | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT)
+    p.performCollisionDetection(physicsClientId=bullet)
+    assert len(p.getContactPoints(body, body, physicsClientId=bullet)) > 0
