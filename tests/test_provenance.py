@@ -23,7 +23,9 @@ FORBIDDEN: dict[str, str] = {
     "notes file industrial_robots.md": r"industrial_robots\.md",
     "notes file robots_from_seeds.md": r"robots_from_seeds",
     "peer_cases folder": r"\bpeer_cases/",
-    "seeds folder or 'the seeds'": r"\bseeds/|\b(the|both|of the) seeds\b",
+    "seeds folder or 'the seeds' (the thesis and the paper)": (
+        r"\bseeds/|\bboth seeds\b|\b(errata|tables?|figures?) of the seeds\b"
+    ),
     "seed documents": r"\bseed documents?\b",
 }
 """Internal names a reader cannot look up, by what they are (value: regex, any case)."""
@@ -60,12 +62,13 @@ def test_the_pattern_catches_each_internal_name():
         "industrial_robots.md section 4.2",
         "the forms of peer_cases/README.md",
         "every table of both seeds",
+        "Errata of the seeds",
     ]
     for s in samples:
         assert _hits(s, "x"), s
     for s in ["ROS-Industrial abb_irb2400_support, urdf/irb2400_macro.xacro",
               "Djuric 2007 thesis Table 2.9", "an IK seed (q_seed)", "seeded random",
-              "two seeds in one basin"]:
+              "two seeds in one basin", "all but 1 % of the seeds"]:
         assert not _hits(s, "x"), s
 
 

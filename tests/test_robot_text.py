@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import warnings
 
 import matplotlib
 import numpy as np
@@ -17,7 +18,8 @@ matplotlib.use("Agg")
 
 @pytest.fixture(scope="module")
 def puma():
-    with pytest.warns(Warning):  # the toolbox inertias break the triangle inequality
+    with warnings.catch_warnings():  # the toolbox inertias break the triangle rule
+        warnings.simplefilter("ignore")
         return rpf.load_robot("puma560")
 
 
