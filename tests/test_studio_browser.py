@@ -105,6 +105,15 @@ def _dismiss_notices(page) -> None:
         pass  # a machine with a GPU shows no notice
 
 
+def _shot(page, path) -> None:
+    """Screenshot of the page, after closing a late software-WebGL notice."""
+    close = page.locator(".mantine-Notification-closeButton")
+    if close.count():
+        close.first.click()
+        time.sleep(0.5)
+    page.screenshot(path=path)
+
+
 def _tab(page, name):
     page.get_by_role("tab", name=name).click()
 
@@ -146,7 +155,7 @@ def test_page_loads(page, studio, shots):
     assert studio.startup_s < 30  # measured and printed; 3 s is the target
     _tab(page, "Robot")
     page.get_by_text("K = +1 +1 -1 +1 -1 +1").first.wait_for()
-    page.screenshot(path=shots / "studio_robot.png")
+    _shot(page, shots / "studio_robot.png")
 
 
 def test_3d_view_is_not_blank(page, studio):
@@ -181,7 +190,7 @@ def test_joint_slider_changes_the_pose_readout(page, studio, shots):
     q[0] = np.deg2rad(np.round(np.rad2deg(robot.upper[0]), 1) - 0.1)
     want = f"xyz [mm]: {_fmt(1000 * robot.fk(q)[:3, 3])}"
     _wait(lambda: _pose_text(page) == want, f"readout {want!r}")
-    page.screenshot(path=shots / "studio_move.png")
+    _shot(page, shots / "studio_move.png")
 
 
 def _branch_rows(page) -> list[list[str]]:
@@ -216,7 +225,7 @@ def test_target_shows_the_eight_labelled_branches(page, studio, shots):
         assert ghost.text.startswith(f"A={A:+d} E={E:+d} W={W:+d}")
     assert {r[1] for r in rows} >= {"valid", "out of limits"}
     time.sleep(1.0)
-    page.screenshot(path=shots / "studio_ik.png")
+    _shot(page, shots / "studio_ik.png")
     # clicking a valid branch puts the arm there
     k = max(i for i in range(8) if i in inside)
     label = rows[k][0].replace("\n", " ")
@@ -255,7 +264,7 @@ def test_invalid_dh_entry_shows_a_message_and_the_server_keeps_serving(page, stu
     box.press("Enter")
     msg = "error: joint 2 a_mm: 'abc' is not a number"
     page.get_by_text(msg).first.wait_for()
-    page.screenshot(path=shots / "studio_define.png")
+    _shot(page, shots / "studio_define.png")
     assert studio.state.robot.a[1] == rpf.load_robot(ROBOT).a[1]
     with urllib.request.urlopen(studio.url, timeout=30) as resp:
         assert resp.status == 200
