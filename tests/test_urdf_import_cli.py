@@ -23,7 +23,10 @@ def test_cli_import_prints_chain_and_writes_loadable_file(tmp_path, capsys, rng)
     text = capsys.readouterr().out
     for needle in ("joint_a1", "classification: RPF", "kind puma", "D-H table",
                    "base:", "tool:", "axes 4 and 5 meet", f"wrote {out}",
-                   "FK check against the file's own chain"):
+                   "FK check against the file's own chain",
+                   # the KR 16-2 lengths of kuka_kr16_support (joint origins, mm)
+                   "OPW: a1 = 260, a2 = 35, b = 0, c1 = 675, c2 = 680, c3 = 670, "
+                   "c4 = 158"):
         assert needle in text, needle
     robot = rpf.load_robot(out)
     ref = rpf.from_urdf(urdf)
@@ -35,7 +38,7 @@ def test_cli_import_prints_chain_and_writes_loadable_file(tmp_path, capsys, rng)
 def test_cli_import_non_rpf_names_the_reason(capsys):
     assert main(["import", str(DATA / "urdf" / "lbr_iiwa_14_r820.urdf")]) == 0
     text = capsys.readouterr().out
-    assert "not RPF" in text and "solve_numeric" in text
+    assert "not RPF" in text and "solve_numeric" in text and "OPW: none" in text
 
 
 def test_cli_import_quiet_and_base_tip(tmp_path, capsys):

@@ -95,6 +95,20 @@ def _classification(robot) -> str:
     return f"not RPF: {reason}; use rpf.ik.solve_numeric"
 
 
+def _opw_line(robot) -> str:
+    from rpf.errors import NotRPFError
+    from rpf.formats.opw import LENGTH_KEYS, to_opw
+
+    try:
+        p = to_opw(robot)
+    except NotRPFError as exc:
+        return f"none ({exc})"
+    lengths = ", ".join(f"{k} = {p[k] * 1000:.6g}" for k in LENGTH_KEYS)
+    offsets = np.round(np.rad2deg(p["offsets"]), 6) + 0.0
+    return (f"{lengths} mm, offsets {offsets.tolist()} deg, sign corrections "
+            f"{list(p['sign_corrections'])} (YAML: rpf opw FILE)")
+
+
 def _cmd_import(args) -> int:
     from rpf.formats.toml_write import save
     from rpf.formats.urdf_import import import_urdf
@@ -148,6 +162,7 @@ def _cmd_import(args) -> int:
     print(f"base: {_pose_text(robot.base)}")
     print(f"tool: {_pose_text(robot.tool)}")
     print(f"inertials: {'yes' if robot.inertials is not None else 'none in the file'}")
+    print(f"OPW: {_opw_line(robot)}")
     if out is not None:
         print(f"wrote {out}")
     return 0
