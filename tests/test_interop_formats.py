@@ -167,33 +167,51 @@ def test_srdf_group_states_and_determinism():
                                                            "joint3"]
 
 
+@pytest.fixture(scope="module")
+def bullet():
+    """One PyBullet client in DIRECT mode for the whole module."""
+    p = pytest.importorskip("pybullet", reason="PyBullet is in the interop extra")
+    client = p.connect(p.DIRECT)
+    yield client
+    p.disconnect(physicsClientId=client)
+
+
 @pytest.mark.parametrize("name", ["abb_irb1400", "puma560", "kuka_kr6_r900_2"])
-def test_srdf_never_pairs_stay_apart_in_pybullet(name, tmp_path):
+def test_srdf_never_pairs_stay_apart_in_pybullet(name, bullet, tmp_path):
     """An independent check of the sampled "Never" pairs: PyBullet's closest points
     between those links at other random configurations are all positive."""
-    p = pytest.importorskip("pybullet", reason="PyBullet is in the interop extra")
+    import pybullet as p
+
     robot = rpf.load_robot(name)
-    _, never = collision_matrix(robot, samples=2000)
-    client = p.connect(p.DIRECT)
-    try:
-        body = p.loadURDF(checks.urdf_file(robot, tmp_path), useFixedBase=True,
-                          physicsClientId=client)
-        index, movable = {}, []
-        for j in range(p.getNumJoints(body, physicsClientId=client)):
-            info = p.getJointInfo(body, j, physicsClientId=client)
-            index[info[12].decode()] = j
-            if info[2] == p.JOINT_REVOLUTE:
-                movable.append(j)
-        rng = np.random.default_rng(7)
-        for q in rng.uniform(robot.lower, robot.upper, (100, robot.n)):
-            for k, j in enumerate(movable):
-                p.resetJointState(body, j, q[k], physicsClientId=client)
-            for a, b in never:
-                pts = p.getClosestPoints(body, body, 0.0, index[a], index[b],
-                                         physicsClientId=client)
-                assert all(pt[8] > 0 for pt in pts), (a, b, q)
-    finally:
-        p.disconnect(physicsClientId=client)
+    adjacent, never = collision_matrix(robot, samples=2000)
+    assert never
+    lay = _layout.layout(robot)
+    bodies = [b.name for b in lay.bodies if b.collision]
+    sometimes = [(a, b) for i, a in enumerate(bodies) for b in bodies[i + 1:]
+                 if (a, b) not in adjacent and (a, b) not in never]
+    hits = 0
+    p.resetSimulation(physicsClientId=bullet)
+    body = p.loadURDF(checks.urdf_file(robot, tmp_path), useFixedBase=True,
+                      physicsClientId=bullet)
+    index, movable = {}, []
+    for j in range(p.getNumJoints(body, physicsClientId=bullet)):
+        info = p.getJointInfo(body, j, physicsClientId=bullet)
+        index[info[12].decode()] = j
+        if info[2] == p.JOINT_REVOLUTE:
+            movable.append(j)
+    rng = np.random.default_rng(7)
+    for q in rng.uniform(robot.lower, robot.upper, (100, robot.n)):
+        for k, j in enumerate(movable):
+            p.resetJointState(body, j, q[k], physicsClientId=bullet)
+        for a, b in never:
+            pts = p.getClosestPoints(body, body, 0.0, index[a], index[b],
+                                     physicsClientId=bullet)
+            assert all(pt[8] > 0 for pt in pts), (a, b, q)
+        for a, b in sometimes:
+            hits += bool(p.getClosestPoints(body, body, 0.0, index[a], index[b],
+                                            physicsClientId=bullet))
+    # the pairs left enabled do collide somewhere (the query is not vacuous)
+    assert hits > 0 or not sometimes
 
 
 def test_cli_srdf(tmp_path, capsys):
