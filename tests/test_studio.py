@@ -404,3 +404,20 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
         assert "cannot open" in app.status.content
     finally:
         app.stop()
+
+
+def test_open_uploaded_files():
+    s = StudioState()
+    text = rpf.formats.toml_write.dumps(rpf.load_robot("staubli_tx90")).encode()
+    assert s.open_upload("tx90.toml", text), s.message
+    assert s.robot.name == rpf.load_robot("staubli_tx90").name
+    urdf = rpf.to_urdf(rpf.load_robot("abb_irb140")).encode()
+    if hasattr(rpf, "from_urdf"):
+        assert s.open_upload("irb140.urdf", urdf), s.message
+        q = _random_q(s.robot, np.random.default_rng(SEED))
+        np.testing.assert_allclose(s.robot.fk(q)[:3, 3],
+                                   rpf.from_urdf(urdf.decode()).fk(q)[:3, 3])
+    before = s.robot
+    assert not s.open_upload("notes.txt", b"hello") and ".toml" in s.message
+    assert not s.open_upload("broken.toml", b"name = [") and "broken.toml" in s.message
+    assert s.robot is before

@@ -91,6 +91,8 @@ class Studio(PathTab):
             self.pick.on_update(lambda _e: self._open(self.pick.value))
             self.file = gui.add_text("File (.toml/.urdf/.xacro)", "")
             gui.add_button("Open file").on_click(lambda _e: self._open(self.file.value))
+            self.upload = gui.add_upload_button("Upload a robot file / URDF / xacro")
+            self.upload.on_upload(lambda _e: self._upload())
             self.info = gui.add_markdown("")
         with self.tab["Define"]:
             self.define_msg = gui.add_markdown("", order=-200)
@@ -216,6 +218,13 @@ class Studio(PathTab):
     def _open(self, source) -> None:
         with self.lock:
             if self.state.open(source):
+                self._build_robot()
+            self._show_status()
+
+    def _upload(self) -> None:
+        f = self.upload.value
+        with self.lock:
+            if self.state.open_upload(f.name, f.content):
                 self._build_robot()
             self._show_status()
 

@@ -138,6 +138,25 @@ class StudioState(PathMixin):
         self.message = f"opened {robot.name}"
         return True
 
+    def open_upload(self, name: str, content: bytes) -> bool:
+        """Open a file sent by the browser (.toml, .urdf, .xacro); False + message.
+
+        The bytes are written to a temporary folder under their own file name, so
+        the loaders see a real path (xacro ``$(find ...)`` and relative meshes need
+        the package folders, which an upload does not carry).
+        """
+        import tempfile
+
+        suffix = Path(name).suffix.lower()
+        if suffix not in (".toml", ".urdf", ".xacro"):
+            self.message = (f"cannot open {name}: expected a .toml robot file, .urdf "
+                            "or .xacro")
+            return False
+        with tempfile.TemporaryDirectory(prefix="rpf_studio_") as tmp:
+            path = Path(tmp) / Path(name).name
+            path.write_bytes(content)
+            return self.open(str(path))
+
     @property
     def lower(self) -> np.ndarray:
         """Lower limits [rad] of the slider coordinates."""
