@@ -197,7 +197,8 @@ class Robot:
                 f"{self.upper[i]} rad"
             )
         for key in ("base", "tool"):
-            T = np.array(tf.check_pose(getattr(self, key), f"{key} transform"))
+            # the one pose policy: nearly orthonormal -> nearest rotation + warning
+            T = np.array(tf.repair_pose(getattr(self, key), f"{key} transform"))
             T.setflags(write=False)
             set_(key, T)
         for key, kind in (("inertials", Inertial), ("motors", Motor)):

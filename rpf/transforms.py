@@ -5,10 +5,28 @@ All poses are ``ndarray (4, 4)`` in metres; batches add leading axes.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 ROTATION_ORTHO_TOL: float = 1e-6
-"""Largest accepted ``|R^T R - I|`` entry and ``|det R - 1|`` for a rotation matrix."""
+"""Largest accepted ``|R^T R - I|`` entry and ``|det R - 1|`` for a rotation matrix.
+
+Beyond it a matrix is rejected (a typo, a reflection, printed decimals). Base,
+tool and IK targets between `ROTATION_EXACT_TOL` and this value are replaced by
+the nearest rotation with a `NonOrthonormalWarning` (`repair_pose`)."""
+
+ROTATION_EXACT_TOL: float = 1e-12
+"""Largest ``|R^T R - I|`` entry, ``|det R - 1|`` and last-row error of a pose used
+as is by `repair_pose` (base, tool, IK targets).
+
+Why: a pose error e moves IK results by about e (a base 4e-7 off orthonormal put
+IK 3.9e-7 off); 1e-12 keeps that far inside the 1e-9 guarantee, while products of
+a few dozen exact rotations (round-off ~1e-15) pass untouched."""
+
+
+class NonOrthonormalWarning(UserWarning):
+    """A pose's rotation was replaced by the nearest rotation matrix (`repair_pose`)."""
 
 GIMBAL_TOL: float = 1e-12
 """Below this ``cos(pitch)`` the roll-pitch-yaw extraction treats pitch as +-90 deg."""
@@ -75,6 +93,51 @@ def check_pose(T, name: str = "pose", tol: float = ROTATION_ORTHO_TOL) -> np.nda
     check_rotation(T[..., :3, :3], f"{name} rotation block", tol)
     if np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0])).max(initial=0.0) > tol:
         raise ValueError(f"{name} last row must be [0, 0, 0, 1]")
+    return T
+
+
+def pose_error(T) -> np.ndarray:
+    """Largest of ``|R^T R - I|``, ``|det R - 1|`` and the last-row error, per pose."""
+    T = np.asarray(T, dtype=float)
+    R = T[..., :3, :3]
+    ortho = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-2, -1))
+    det = np.abs(np.linalg.det(R) - 1.0)
+    last = np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0])).max(axis=-1)
+    return np.maximum(np.maximum(ortho, det), last)
+
+
+def repair_pose(T, name: str = "pose") -> np.ndarray:
+    """Check poses (..., 4, 4); make nearly orthonormal ones exact, with a warning.
+
+    The one policy of rpf for base, tool and IK targets: a pose within
+    `ROTATION_EXACT_TOL` is returned as is; one within `ROTATION_ORTHO_TOL` gets the
+    nearest rotation (SVD, `orthonormalize`) and last row [0, 0, 0, 1], and a
+    `NonOrthonormalWarning` naming ``name`` and the error; anything else raises
+    ValueError (`check_pose`).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> T = np.eye(4)
+    >>> T[0, 0] = 1.0 + 4e-7
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     fixed = repair_pose(T, "base")
+    >>> float(pose_error(fixed)) < 1e-15, caught[0].category.__name__
+    (True, 'NonOrthonormalWarning')
+    """
+    T = check_pose(T, name)
+    err = pose_error(T)
+    bad = err > ROTATION_EXACT_TOL
+    if not np.any(bad):
+        return T
+    T = np.array(T, dtype=float)
+    T[bad, :3, :3] = orthonormalize(T[bad, :3, :3])
+    T[bad, 3, :] = [0.0, 0.0, 0.0, 1.0]
+    warnings.warn(
+        f"{name}: rotation is {float(np.max(err)):.3g} off orthonormal (more than "
+        f"{ROTATION_EXACT_TOL:g}); using the nearest rotation matrix instead",
+        NonOrthonormalWarning, stacklevel=3)
     return T
 
 
@@ -155,11 +218,14 @@ def pose_from_nsa(p, n, s, a) -> np.ndarray:
 
 
 def orthonormalize(R) -> np.ndarray:
-    """Nearest rotation matrix (Frobenius norm) via SVD, for rounded printed poses."""
+    """Nearest rotation matrix (Frobenius norm) via SVD, for rounded printed poses.
+
+    ``R`` (..., 3, 3); a batch gives one rotation per matrix.
+    """
     U, _, Vt = np.linalg.svd(np.asarray(R, dtype=float))
-    D = np.eye(3)
-    D[2, 2] = np.sign(np.linalg.det(U @ Vt))
-    return U @ D @ Vt
+    U = U.copy()
+    U[..., :, 2] *= np.sign(np.linalg.det(U @ Vt))[..., None]
+    return U @ Vt
 
 
 def invert_pose(T) -> np.ndarray:

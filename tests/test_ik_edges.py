@@ -308,3 +308,59 @@ def test_property_every_library_robot_at_every_edge_large(rpf_library):
     for robot in rpf_library:
         _check_robot(robot, _edge_samples(robot, rng, 12), counts)
     assert counts["poses"] > 300 * len(rpf_library), counts
+
+
+# --- class 5: nearly orthonormal base, tool and IK targets ----------------------------
+def _off_orthonormal(T, eps):
+    """T with its rotation block stretched by eps (|R^T R - I| ~ 2 eps)."""
+    T = np.array(T, dtype=float)
+    T[:3, 0] *= 1.0 + eps
+    return T
+
+
+@pytest.mark.parametrize("key", ["base", "tool"])
+def test_nearly_orthonormal_base_tool_repaired_with_warning(key):
+    # issue 10 class 5: a base 4e-7 off orthonormal was accepted and IK was 3.9e-7 off
+    r = rpf.load_robot("abb_irb1400")
+    T0 = tf.pose_from_xyz_rpy([0.1, -0.2, 0.3], [0.2, -0.4, 1.1])
+    with pytest.warns(tf.NonOrthonormalWarning, match=f"{key} transform"):
+        arm = r.replace(**{key: _off_orthonormal(T0, 2e-7)})
+    stored = getattr(arm, key)
+    assert tf.pose_error(stored) < 1e-15
+    assert np.abs(stored - T0).max() < 1e-6
+    q = np.array([0.1, 0.2, -0.3, 0.4, 0.5, 0.6])
+    sol = solve(arm, arm.fk(q))
+    ep, er = pose_errors(arm, sol.solutions, arm.fk(q))
+    assert ep.max() < ATOL_POS_M and er.max() < ATOL_ANG_RAD
+    assert np.abs(tf.wrap_to_pi(sol.solutions - q)).max(axis=1).min() < 1e-9
+    with pytest.raises(ValueError, match="not a rotation matrix"):
+        r.replace(**{key: _off_orthonormal(T0, 2e-6)})
+
+
+def test_exact_base_tool_no_warning(recwarn):
+    r = rpf.load_robot("abb_irb1400")
+    T0 = tf.pose_from_xyz_rpy([0.1, -0.2, 0.3], [0.2, -0.4, 1.1])
+    arm = r.replace(base=T0, tool=T0 @ T0)
+    assert np.array_equal(arm.base, T0)
+    assert not [w for w in recwarn if issubclass(w.category, tf.NonOrthonormalWarning)]
+
+
+def test_nearly_orthonormal_ik_target_repaired_with_warning():
+    r = rpf.load_robot("abb_irb1400")
+    q = np.array([0.1, 0.2, -0.3, 0.4, 0.5, 0.6])
+    T = r.fk(q)
+    bad = _off_orthonormal(T, 2e-7)
+    with pytest.warns(tf.NonOrthonormalWarning, match="T: rotation"):
+        one = solve(r, bad)
+    with pytest.warns(tf.NonOrthonormalWarning):
+        batch = solve_batch(r, np.stack([bad, T]))
+    for sol in (one, batch[0]):
+        # the solutions reach the nearest pose exactly
+        ep, er = pose_errors(r, sol.solutions, T)
+        assert ep.max() < 1e-6 and er.max() < 1e-6
+        Tn = r.fk(sol.solutions)
+        assert np.abs(Tn - Tn[0]).max() < 1e-12  # all rows reach one pose
+    with pytest.raises(ValueError, match="not a rotation matrix"):
+        solve(r, _off_orthonormal(T, 2e-6))
+    with pytest.raises(ValueError, match="not a rotation matrix"):
+        solve_batch(r, _off_orthonormal(T, 2e-6)[None])

@@ -211,10 +211,11 @@ def _bool_row(flags: list) -> np.ndarray:
 def _pose_rows(T) -> list | None:
     """``T.tolist()`` if T is clearly a valid (4, 4) pose, else None.
 
-    A cheap scalar version of `rpf.transforms.check_pose` for one pose: it accepts
-    only poses whose errors are below half the tolerance, so rounding can never
-    make it accept what `check_pose` rejects; anything else (NaN, other shapes,
-    dtypes or borderline values) goes to `check_pose`, which raises or accepts.
+    A cheap scalar version of `rpf.transforms.repair_pose` for one pose: it
+    accepts only poses whose errors are below half of `ROTATION_EXACT_TOL`, so
+    rounding can never make it accept what `repair_pose` would change; anything
+    else (NaN, other shapes, dtypes, nearly orthonormal poses) goes to
+    `repair_pose`, which raises, repairs with a warning or accepts.
     """
     if type(T) is not np.ndarray or T.shape != (4, 4) or T.dtype != np.float64:
         return None
@@ -229,7 +230,7 @@ def _pose_rows(T) -> list | None:
            + abs(r2 * r2 + r5 * r5 + r8 * r8 - 1.0) + abs(r0 * r1 + r3 * r4 + r6 * r7)
            + abs(r0 * r2 + r3 * r5 + r6 * r8) + abs(r1 * r2 + r4 * r5 + r7 * r8)
            + abs(l0) + abs(l1) + abs(l2) + abs(l3 - 1.0))
-    if err <= 0.5 * tf.ROTATION_ORTHO_TOL and abs(p0) + abs(p1) + abs(p2) < math.inf:
+    if err <= 0.5 * tf.ROTATION_EXACT_TOL and abs(p0) + abs(p1) + abs(p2) < math.inf:
         return rows
     return None
 
@@ -346,7 +347,7 @@ def solve(robot: Robot, T, config=None, q_seed=None) -> IKSolutions:
     else:
         rows = _pose_rows(T)
         if rows is None:
-            T = tf.check_pose(T, "T")
+            T = tf.repair_pose(T, "T")
             if T.shape != (4, 4):
                 raise ValueError(
                     f"T must have shape (4, 4), got {T.shape}; use solve_batch")
@@ -399,7 +400,7 @@ def solve_batch(robot: Robot, T, q_seed=None) -> IKSolutions:
     if fast is not None:
         q, valid, sing = fast
     else:
-        T = tf.check_pose(T, "T")
+        T = tf.repair_pose(T, "T")
         if T.ndim != 3:
             raise ValueError(f"T must have shape (N, 4, 4), got {T.shape}; use solve")
         N = T.shape[0]
