@@ -124,9 +124,13 @@ def test_wrapped_comparison_does_not_become_a_blockquote(tmp_path):
     # a deliberate quote (after a blank line) and code stay as written
     html = to_html(protect_markdown("a\n\n> quoted\n\n```\n>= x\n```\n"), tmp_path, "t")
     assert "<blockquote>" in html and "&gt;= x" in html
-    # a line of dashes under prose is not a setext heading
+    # a line of dashes under prose is not a setext heading, '#3' is not a heading
     html = to_html(protect_markdown("value\n---\n"), tmp_path, "t")
     assert "<h2" not in html
+    html = to_html(protect_markdown("joint\n#3 moves\n\n### Real heading\n"),
+                   tmp_path, "t")
+    assert "<h1" not in html and "#3 moves" in html
+    assert '<h3 id="real-heading">Real heading</h3>' in html
 
 
 def test_image_without_alt_gets_one(tmp_path):

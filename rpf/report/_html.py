@@ -18,9 +18,10 @@ from pathlib import Path
 _FENCE = re.compile(r"^\s*(```|~~~)")
 _BLOCK_START = re.compile(r"^(\s{0,3})(>|#{1,6}(?=\s|$)|[-+*](?=\s)|\d+[.)](?=\s))")
 """A line start that Markdown reads as blockquote, heading or list item."""
-_INTERRUPT = re.compile(r"^\s{0,3}>")
-"""Block syntax that interrupts a paragraph by accident in wrapped prose (a line that
-begins with ``>=`` or ``> 1``); headings and list items are left alone because the
+_INTERRUPT = re.compile(r"^\s{0,3}(>|#+(?=[^#\s]))")
+"""Block syntax that interrupts a paragraph by accident in wrapped prose: a line that
+begins with ``>=`` or ``> 1`` (blockquote) or with ``#3`` (a heading in this Markdown
+dialect). Headings written as ``### Title`` and list items are left alone: the
 sections start them on purpose."""
 _SETEXT = re.compile(r"^\s{0,3}(=+|-+)\s*$")
 """A line that would turn the paragraph above it into a heading."""
