@@ -33,12 +33,31 @@ def test_motor_robots_with_consistent_inertials():
     assert MOTOR_DYNAMIC == ["puma560_thesis"]
 
 
-@pytest.mark.parametrize("name", MOTOR_DYNAMIC)
+MOTORS = [n for n in NAMES if rpf.load_robot(n).motors is not None]
+
+
+@pytest.mark.parametrize("name", MOTORS)
 def test_mjcf_inverse_equals_motor_inverse_dynamics(name):
-    """armature G^2 J_m, damping G^2 B_m: mj_inverse = motor_inverse_dynamics."""
-    res = checks.mujoco_mjcf(rpf.load_robot(name))
+    """armature G^2 J_m, damping G^2 B_m: mj_inverse = motor_inverse_dynamics, as
+    written for consistent inertials; for the Armstrong PUMA 560 (link 3 breaks the
+    triangle inequality, MuJoCo balances it) after exact_inertias puts it back."""
+    robot = rpf.load_robot(name)
+    consistent = checks.has_dynamics(robot)
+    res = checks.mujoco_mjcf(robot, exact=not consistent)
     assert res.mass_matrix < checks.DYN_REL_TOL
     assert res.motor_torque < checks.DYN_REL_TOL
+    if not consistent:
+        balanced = checks.mujoco_mjcf(robot)
+        assert balanced.mass_matrix > 1e-3  # what balancing costs
+
+
+def test_exact_inertias_only_touches_inconsistent_bodies():
+    from rpf.formats.mjcf import exact_inertias
+
+    for name, expected in (("puma560", ["body3"]), ("puma560_thesis", [])):
+        robot = rpf.load_robot(name)
+        model = mujoco.MjModel.from_xml_string(rpf.to_mjcf(robot))
+        assert exact_inertias(model, robot) == expected
 
 
 @pytest.mark.parametrize("name", ["planar_redundant_conventional",

@@ -151,6 +151,32 @@ def _tendons(motors) -> list[str]:
     return out + ["  </tendon>"]
 
 
+def exact_inertias(model, robot: Robot) -> list[str]:
+    """Put the robot file's own tensors back into a compiled MuJoCo model.
+
+    MuJoCo's compiler refuses a tensor that breaks the triangle inequality unless it
+    "balances" it, which changes the dynamics (the Armstrong PUMA 560's link 3). Its
+    simulation does not check the inequality, so after loading, the exact principal
+    moments and axes can be written into ``model.body_inertia`` / ``body_iquat``;
+    then ``mj_inverse`` is rpf's again. Returns the names of the bodies changed.
+    Not part of the file: the MJCF as written stays loadable.
+    """
+    import mujoco
+
+    changed = []
+    for b in layout(robot).bodies:
+        if b.note != "data" or _inertia.is_consistent(b.inertia):
+            continue
+        moments, axes = np.linalg.eigh(b.inertia)
+        if np.linalg.det(axes) < 0:
+            axes[:, 0] = -axes[:, 0]
+        bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, b.name)
+        model.body_inertia[bid] = np.clip(moments, 0.0, None)
+        model.body_iquat[bid] = _quat(axes)
+        changed.append(b.name)
+    return changed
+
+
 def to_mjcf(robot: Robot) -> str:
     """MJCF text of ``robot`` (see the module docstring).
 

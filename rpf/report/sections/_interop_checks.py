@@ -165,14 +165,17 @@ def joint_dofs(mujoco, model, robot) -> np.ndarray:
         model, mujoco.mjtObj.mjOBJ_JOINT, f"joint{i + 1}")] for i in range(robot.n)])
 
 
-def mujoco_mjcf(robot) -> Result:
+def mujoco_mjcf(robot, exact: bool = False) -> Result:
     """Load ``rpf.to_mjcf(robot)``: FK of the sites; with motors, M + A^ and
-    ``mj_inverse`` against ``rpf.dynamics.motor_inverse_dynamics``."""
+    ``mj_inverse`` against ``rpf.dynamics.motor_inverse_dynamics``. ``exact`` puts
+    tensors MuJoCo balanced back (``rpf.formats.mjcf.exact_inertias``)."""
     import mujoco
 
-    from rpf.formats.mjcf import to_mjcf
+    from rpf.formats.mjcf import exact_inertias, to_mjcf
 
     model = mujoco.MjModel.from_xml_string(to_mjcf(robot))
+    if exact:
+        exact_inertias(model, robot)
     reference = None
     if robot.motors is not None and robot.inertials is not None:
         from rpf import dynamics

@@ -87,6 +87,8 @@ def build(ctx) -> Section:
                            robot) if i > 0) + ")"]
                 for key in ("MuJoCo (URDF)", "MuJoCo (MJCF)", "PyBullet", "RTB"):
                     row.append(_dyn_cell(*res[key]))
+                row.append(_dyn_cell(*_run(checks.mujoco_mjcf, robot, True))
+                           if not checks.has_dynamics(robot) else "as written")
                 dyn_rows.append(row)
     finally:
         if p is not None:
@@ -120,7 +122,10 @@ def build(ctx) -> Section:
         "tensor satisfies the triangle inequality; MuJoCo balances and PyBullet "
         "zeroes the others, so those robots are expected to differ.\n",
         md_table(["robot", "consistent", "MuJoCo (URDF)", "MuJoCo (MJCF)",
-                  "PyBullet", "RTB"], dyn_rows),
+                  "PyBullet", "RTB", "MJCF + exact_inertias"], dyn_rows),
+        "\nThe last column: `rpf.formats.mjcf.exact_inertias(model, robot)` writes "
+        "the robot file's tensors back into the compiled MuJoCo model (its "
+        "simulation does not check the triangle inequality, only its compiler).\n",
         "\n### Inertia consistency\n",
         "\n".join(findings) if findings else "Every inertia tensor is consistent.",
         "\n### Limits\n",
