@@ -121,7 +121,7 @@ class DCMotor:
         ``v_max`` overrides the file's voltage limit; when neither gives one, the
         thesis value `V_MAX_THESIS_V` is used. An unknown current limit is inf.
         """
-        if robot.motors is None:
+        if check_robot(robot).motors is None:
             raise ValueError(f"robot {robot.name!r} has no motor data")
         joint = joint_index(joint, robot.n)
         m = robot.motors[joint]
@@ -265,6 +265,22 @@ class DCMotor:
         return v
 
 
+def check_motor(motor, name: str = "motor") -> DCMotor:
+    """``motor`` if it is a `DCMotor`, else TypeError naming what was given."""
+    if not isinstance(motor, DCMotor):
+        raise TypeError(f"{name} must be an rpf.motor.DCMotor (e.g. from motors_of), "
+                        f"got {type(motor).__name__}")
+    return motor
+
+
+def check_robot(robot) -> Robot:
+    """``robot`` if it is an `rpf.Robot`, else TypeError (a name needs load_robot)."""
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be an rpf.Robot (rpf.load_robot(name)), got "
+                        f"{type(robot).__name__} {str(robot)[:40]!r}")
+    return robot
+
+
 def joint_index(joint, n: int) -> int:
     """``joint`` as a 0-based joint index in 0..n-1; TypeError/ValueError otherwise.
 
@@ -333,6 +349,7 @@ def steady_state(motor: DCMotor, voltages=None, n_points: int = 201) -> SteadySt
     n_points : int
         Samples per line (>= 2).
     """
+    check_motor(motor)
     if voltages is None:
         voltages = motor.max_voltage * np.array([0.25, 0.5, 0.75, 1.0])
     v = np.atleast_1d(np.asarray(voltages, dtype=float))
@@ -368,7 +385,8 @@ def motors_of(robot: Robot, v_max: float | None = None) -> tuple[DCMotor, ...]:
 
     Every joint's `DCMotor` of ``robot`` (see `DCMotor.from_robot`).
     """
-    return tuple(DCMotor.from_robot(robot, j, v_max) for j in range(robot.n))
+    return tuple(DCMotor.from_robot(robot, j, v_max)
+                 for j in range(check_robot(robot).n))
 
 
 def thesis_motors(

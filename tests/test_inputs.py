@@ -348,3 +348,25 @@ def test_paths_reject_infinite_times_and_huge_sample_counts_gh10():
         spline_trajectory(pts, segment_time=np.inf)
     with pytest.raises(ValueError, match="points contains NaN"):
         spline_trajectory(np.full((3, N), np.nan))
+
+
+def test_wrong_object_types_are_type_errors_gh10():
+    """A robot name or a wrong object gives TypeError, not an AttributeError."""
+    from rpf import control, motor, sim
+    from rpf import workspace as ws
+    from rpf.redundant import solve_position
+
+    for call in (lambda: control.design_pi("m", 1.0),
+                 lambda: control.thesis_pi(None),
+                 lambda: control.design_pid(3, 1.0),
+                 lambda: control.root_loci("m", zero=1.0),
+                 lambda: motor.steady_state("m")):
+        with pytest.raises(TypeError, match="motor must be an rpf.motor.DCMotor"):
+            call()
+    for call in (lambda: motor.motors_of("puma560"),
+                 lambda: sim.simulate("puma560"),
+                 lambda: ws.envelope_23("puma560"),
+                 lambda: ws.envelope_123("puma560"),
+                 lambda: solve_position("puma560", [0, 0, 0])):
+        with pytest.raises(TypeError, match="robot must be an rpf.Robot"):
+            call()

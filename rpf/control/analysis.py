@@ -12,7 +12,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from rpf.control.pi import PIDesign, check_positive
-from rpf.motor import DCMotor
+from rpf.motor import DCMotor, check_motor
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,6 +36,7 @@ def root_loci(
     ``zero`` [rad/s] is the added open-loop zero ``(s + zero) / zero`` of Figure 6.21;
     the thesis gives no value, the default is half the slow (mechanical) pole.
     """
+    check_motor(motor)
     if zero is None:
         zero = 0.5 * abs(float(np.real(motor.poles(load_inertia)[0])))
     if not zero > 0.0:
@@ -99,6 +100,9 @@ def joint_response(
     inductance is kept (Eq. 178). Integrated with LSODA; starts at rest at
     ``reference(t[0])``.
     """
+    check_motor(motor)
+    if not isinstance(design, PIDesign):
+        raise TypeError(f"design must be a PIDesign, got {type(design).__name__}")
     t = np.asarray(t, dtype=float)
     if (t.ndim != 1 or t.size < 2 or not np.isfinite(t).all()
             or np.any(np.diff(t) <= 0)):

@@ -17,7 +17,7 @@ import control as ct
 import numpy as np
 from scipy.optimize import brentq
 
-from rpf.motor import DCMotor
+from rpf.motor import DCMotor, check_motor
 from rpf.units import RPM_PER_RAD_S
 
 PM_MIN_DEG: float = 60.0
@@ -137,7 +137,7 @@ def joint_plant(motor: DCMotor, load_inertia: float = 0.0) -> ct.TransferFunctio
 
     Joint angle over voltage, P_m(s) / |G| [rad/V] (thesis Eq. 161 with gear).
     """
-    return motor.position_tf(load_inertia) / motor.gear_magnitude
+    return check_motor(motor).position_tf(load_inertia) / motor.gear_magnitude
 
 
 def evaluate_pi(
@@ -155,6 +155,7 @@ def evaluate_pi(
 
     Margins, closed-loop poles and step figures of a PI loop (python-control).
     """
+    check_motor(motor)
     kp, ki = float(kp), float(ki)
     if not (np.isfinite(kp) and np.isfinite(ki) and kp > 0 and ki >= 0):
         raise ValueError(f"PI gains must be finite, kp > 0, ki >= 0; got {kp}, {ki}")
@@ -207,7 +208,7 @@ def thesis_gain(motor: DCMotor, v_max: float) -> float:
     Evaluated exactly as printed with SI values (the printed expression mixes
     units; ``B_m = 0`` makes it infinite and is rejected).
     """
-    if motor.damping <= 0.0:
+    if check_motor(motor).damping <= 0.0:
         raise ValueError("thesis Eq. 177 divides by B_m: the motor has zero damping")
     kt, kb, r, b = (
         motor.torque_constant,
@@ -249,7 +250,8 @@ def thesis_pi(
     >>> round(d.thesis_terms["Gain"], 1), round(d.phase_margin_deg, 1), d.stable
     (300.8, 64.0, True)
     """
-    v = motor.max_voltage if v_max is None else check_positive(v_max, "v_max", "V")
+    v = (check_motor(motor).max_voltage if v_max is None
+         else check_positive(v_max, "v_max", "V"))
     gain = thesis_gain(motor, v)
     terms = {"K_P": motor.resistance, "K_I": motor.inductance, "Gain": gain, "v_max": v}
     return evaluate_pi(
@@ -317,7 +319,7 @@ def design_pi(
     >>> d.meets(), round(d.phase_margin_deg, 1), round(d.crossover, 1)
     (True, 65.0, 8.3)
     """
-    v = (motor.max_voltage if v_max is None
+    v = (check_motor(motor).max_voltage if v_max is None
          else check_positive(v_max, "v_max", "V", allow_inf=True))
     if not 0.0 < phase_margin_deg < 90.0:
         raise ValueError(f"phase margin must be in (0, 90) deg, got {phase_margin_deg}")

@@ -28,7 +28,7 @@ from rpf.control.pi import (
     check_positive,
     check_specs,
 )
-from rpf.motor import DCMotor
+from rpf.motor import DCMotor, check_motor
 
 PID_INTEGRAL_RATIO: float = 20.0
 """Crossover over the PI corner of `design_pid`, omega_c / z_i [-]."""
@@ -53,7 +53,7 @@ def plant_poles(motor: DCMotor, load_inertia: float = 0.0) -> tuple[float, float
     Raises ValueError when Eq. 162 gives a complex pair (underdamped motor), for
     which the pole-cancelling placement of `design_pid` does not apply.
     """
-    s1, s2 = motor.poles(load_inertia)
+    s1, s2 = check_motor(motor).poles(load_inertia)
     if abs(s1.imag) > 0.0 or abs(s2.imag) > 0.0:
         raise ValueError(
             f"{motor.name}: design_pid needs real motor poles, got {s1:.4g}, {s2:.4g}"
@@ -106,6 +106,7 @@ def evaluate_pid(
     step of ``step_rad`` through the closed loop of the voltage law above
     (``control.step_info`` of q; peak |u| and |i|).
     """
+    check_motor(motor)
     kp, ki, kd, pf = (float(x) for x in (kp, ki, kd, derivative_pole))
     if not (np.isfinite([kp, ki, kd, pf]).all() and kp > 0 and ki >= 0 and kd >= 0
             and pf > 0):
@@ -229,6 +230,7 @@ def design_pid(
     >>> d.meets(), round(d.phase_margin_deg, 1) >= 60.0, round(d.crossover)
     (True, True, 69)
     """
+    check_motor(motor)
     if not 0.0 < phase_margin_deg < 90.0:
         raise ValueError(f"phase margin must be in (0, 90) deg, got {phase_margin_deg}")
     if not ratio > 1.0:

@@ -282,6 +282,9 @@ def planar_geometry(robot: Robot) -> tuple[np.ndarray, float]:
         parallel planar joints (alpha = 0, d = 0 after joint 2) with zero offsets,
         positive signs and a tool without translation.
     """
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be an rpf.Robot (paper_design(...).robot()), "
+                        f"got {type(robot).__name__}")
     tol = 1e-12
     problems = []
     if robot.n < 3:

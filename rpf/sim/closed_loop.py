@@ -17,7 +17,7 @@ from rpf import _jit
 from rpf.control import PIDesign, design_pi, design_pid, thesis_pi
 from rpf.dynamics import motor_coupling
 from rpf.model import build_model
-from rpf.motor import motors_of
+from rpf.motor import check_robot, motors_of
 from rpf.robot import Robot
 from rpf.sim.path import Trajectory, path_from_poses, spline_trajectory
 
@@ -130,6 +130,7 @@ def link_inertias(robot: Robot, q_samples, which: str = "max") -> np.ndarray:
     Largest (``which="max"``) or smallest (``"min"``) diagonal of the rigid-body
     mass matrix over ``q_samples``, shape (n,) [kg m^2].
     """
+    check_robot(robot)
     if which not in ("max", "min"):
         raise ValueError(f"which must be 'max' or 'min', got {which!r}")
     model, _ = build_model(robot)
@@ -403,6 +404,7 @@ def simulate(robot: Robot, *, controller: str = "designed", designs=None,
     and ki, as `design_pid` assumes). Saturated at +-V_max, then a limiter keeps
     |i| <= I_max.
     """
+    check_robot(robot)
     if feedforward not in FEEDFORWARDS:
         raise ValueError(f"feedforward must be one of {FEEDFORWARDS}, "
                          f"got {feedforward!r}")

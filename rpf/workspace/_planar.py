@@ -111,6 +111,9 @@ def arm_plane(robot: Robot, point: str = "wrist", wrist_q=None) -> ArmPlane:
     ``wrist_q`` (q4, q5, q6) [rad] fixes the wrist for the flange and tool points;
     default: the joint values with theta4 = theta5 = theta6 = 0 (wrist stretched).
     """
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be an rpf.Robot (rpf.load_robot(name)), got "
+                        f"{type(robot).__name__}")
     robot.check_rpf()
     if point not in POINTS:
         raise ValueError(f"point must be one of {POINTS}, got {point!r}")

@@ -116,8 +116,14 @@ def envelope_123(robot: Robot, env: Envelope | None = None, *, point: str = "wri
     -------
     SweptEnvelope
     """
-    from rpf.workspace import check_limits, envelope_23
+    from rpf.workspace import Envelope, check_limits, envelope_23
 
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be an rpf.Robot (rpf.load_robot(name)), got "
+                        f"{type(robot).__name__}")
+    if env is not None and not isinstance(env, Envelope):
+        raise TypeError(f"env must be an Envelope from envelope_23, got "
+                        f"{type(env).__name__}")
     lo1, hi1 = robot.lower[0], robot.upper[0]
     if joint1_limits is not None:
         lo1, hi1 = check_limits(np.reshape(joint1_limits, (1, -1)), 1,
