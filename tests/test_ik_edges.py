@@ -364,3 +364,37 @@ def test_nearly_orthonormal_ik_target_repaired_with_warning():
         solve(r, _off_orthonormal(T, 2e-6))
     with pytest.raises(ValueError, match="not a rotation matrix"):
         solve_batch(r, _off_orthonormal(T, 2e-6)[None])
+
+
+# --- IKSolutions as text (issue 13) ---------------------------------------------------
+def test_iksolutions_table_single_batch_and_limits():
+    r = rpf.load_robot("abb_irb1400")
+    q = np.array([0.1, 0.2, -0.3, 0.4, 0.5, 0.6])
+    sol = solve(r, r.fk(q))
+    text = str(sol)
+    assert text == repr(sol) == sol.table()
+    lines = text.splitlines()
+    assert lines[0] == f"IKSolutions: {int(sol.n_valid)} of 8 branches valid"
+    assert len(lines) == 2 + 8
+    for i, line in enumerate(lines[2:]):
+        cells = line.split()
+        assert [int(c) for c in cells[1:4]] == BRANCHES[i].tolist()
+        assert cells[4] == ("yes" if sol.valid[i] else "no")
+        if sol.valid[i]:
+            np.testing.assert_allclose([float(c) for c in cells[5:11]],
+                                       np.rad2deg(sol.q[i]), atol=1e-4)
+        else:
+            assert cells[5:11] == ["-"] * 6
+    # limits: q1 limited to +-1 deg marks exactly the rows whose q1 is outside
+    tight = r.replace(lower=np.r_[-np.deg2rad(1.0), r.lower[1:]],
+                      upper=np.r_[np.deg2rad(1.0), r.upper[1:]])
+    marked = [("outside limits" in line and "q1" in line)
+              for line in sol.table(tight).splitlines()[2:]]
+    expect = sol.valid & (np.abs(sol.q[:, 0]) > np.deg2rad(1.0))
+    assert marked == expect.tolist() and any(marked)
+    home = solve(r, r.fk(np.zeros(6)))
+    assert "wrist singular" in home.table()
+    batch = solve_batch(r, r.fk(np.stack([q, np.zeros(6)])))
+    assert str(batch).startswith("IKSolutions: batch of 2 poses x 8 branches")
+    one = solve(r, r.fk(q), config=(-1, 1, 1))
+    assert len(one.table().splitlines()) == 3

@@ -146,3 +146,35 @@ class IKSolutions:
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
+
+    def table(self, robot=None) -> str:
+        """The rows as text: (A, E, W), validity, q1..q6 [deg] and notes.
+
+        Parameters
+        ----------
+        robot : Robot, optional
+            Marks the joints of each row that have no 2 pi copy inside
+            ``robot.lower`` / ``robot.upper`` ("outside limits: q2, q5").
+
+        Returns
+        -------
+        str
+            A table for a single pose; a summary for a batch.
+
+        Examples
+        --------
+        >>> import rpf
+        >>> r = rpf.load_robot("abb_irb1400")
+        >>> sol = rpf.ik.solve(r, r.fk([0.1, 0.2, -0.3, 0.4, 0.5, 0.6]))
+        >>> print(sol.table(r).splitlines()[0])
+        IKSolutions: 4 of 8 branches valid
+        """
+        from rpf.ik._text import table
+
+        return table(self, robot)
+
+    def __str__(self) -> str:
+        return self.table()
+
+    def __repr__(self) -> str:
+        return self.table()
