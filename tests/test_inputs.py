@@ -370,3 +370,12 @@ def test_wrong_object_types_are_type_errors_gh10():
                  lambda: solve_position("puma560", [0, 0, 0])):
         with pytest.raises(TypeError, match="robot must be an rpf.Robot"):
             call()
+
+
+def test_simulate_rejects_wrong_designs_and_trajectory_gh10(sim_robot):
+    from rpf.sim import simulate
+
+    with pytest.raises(TypeError, match="designs must be 6 PIDesign objects"):
+        simulate(sim_robot, designs=[1, 2, 3], duration=0.1)
+    with pytest.raises(TypeError, match="trajectory must be an rpf.sim.Trajectory"):
+        simulate(sim_robot, trajectory=np.zeros((3, 6)), duration=0.1)

@@ -418,6 +418,9 @@ def simulate(robot: Robot, *, controller: str = "designed", designs=None,
     if trajectory is None:
         pts = path_from_poses(robot, use_ik=use_ik)
         trajectory, source = spline_trajectory(pts.q), pts.source
+    if not isinstance(trajectory, Trajectory):
+        raise TypeError(f"trajectory must be an rpf.sim.Trajectory (spline_trajectory),"
+                        f" got {type(trajectory).__name__}")
     if trajectory.n != robot.n:
         raise ValueError(f"trajectory has {trajectory.n} joints, robot {robot.n}")
     t_end = trajectory.duration if duration is None else duration
@@ -430,6 +433,10 @@ def simulate(robot: Robot, *, controller: str = "designed", designs=None,
         name = controller
     else:
         designs, name = tuple(designs), "custom"
+        if len(designs) != robot.n or not all(isinstance(d, PIDesign)
+                                              for d in designs):
+            raise TypeError(f"designs must be {robot.n} PIDesign objects (one per "
+                            f"joint), got {[type(d).__name__ for d in designs]}")
     if method == "auto":
         method = "Radau" if any(d.kd > 0 for d in designs) else "LSODA"
     plant = _Plant(robot, designs, trajectory, feedforward, v_max, current_limit)
