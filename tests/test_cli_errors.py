@@ -329,6 +329,12 @@ def test_cli_robot_is_first_positional_gh13():
 # --- specific regressions ---------------------------------------------------------
 
 
+def test_cli_traceback_on_request(capsys, monkeypatch):
+    monkeypatch.setenv("RPF_TRACEBACK", "1")
+    with pytest.raises(ValueError, match="no robot named"):
+        main(["show", "no_such_robot_x"])
+
+
 def test_cli_version(capsys):
     import rpf
 

@@ -25,6 +25,10 @@ USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, TypeError, OSError,
 subclass ValueError or KeyError; OSError covers unreadable inputs and outputs)."""
 
 
+TRACEBACK_ENV: str = "RPF_TRACEBACK"
+"""Set this environment variable to get the full traceback of a user error."""
+
+
 class Parser(argparse.ArgumentParser):
     """argparse with negative numbers as values and one-line usage errors.
 
@@ -101,6 +105,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"rpf {args.command}: interrupted", file=sys.stderr)
         return 130
     except USER_ERRORS as exc:
+        if os.environ.get(TRACEBACK_ENV):  # for debugging rpf itself
+            raise
         print(f"rpf {args.command}: error: {one_line(exc)}", file=sys.stderr)
         return 1
 
