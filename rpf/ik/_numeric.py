@@ -101,7 +101,7 @@ def solve_numeric(robot_or_model, T, q0, *, frame: str = END_FRAME, data=None,
     """
     model, data = _model_of(robot_or_model, data)
     fid = end_frame_id(model, frame)
-    T = tf.check_pose(T, "T")
+    T = tf.repair_pose(T, "T")
     if T.shape != (4, 4):
         raise ValueError(f"T must have shape (4, 4), got {T.shape}")
     q = tf.check_finite(q0, "q0", (model.nq,)).copy()

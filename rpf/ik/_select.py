@@ -206,7 +206,7 @@ def follow_path(robot: Robot, T_path, q_start, *, max_step: float = np.pi / 4,
     ``cos theta6`` changes sign, which a smooth motion may do.
     """
     q_prev = tf.check_finite(q_start, "q_start", (6,)).copy()
-    T_path = tf.check_pose(T_path, "T_path")
+    T_path = tf.repair_pose(T_path, "T_path")
     if T_path.ndim != 3:
         raise ValueError(f"T_path must have shape (N, 4, 4), got {T_path.shape}")
     batch = solve_batch(robot, T_path)
