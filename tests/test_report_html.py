@@ -88,6 +88,14 @@ def test_toc_links_resolve_to_ids(page):
     assert sub <= set(targets), sorted(sub - set(targets))
 
 
+def test_every_internal_link_resolves(page, report_dir):
+    html = (report_dir / "report.html").read_text(encoding="utf-8")
+    links = re.findall(r'href="#([^"]*)"', html)
+    assert len(links) > len(page.toc_links)  # section headings link back to the TOC
+    assert html.count('href="#contents"') == sum(t == "h2" for t, _ in page.headings)
+    assert not [x for x in links if x not in page.ids]
+
+
 def test_tables_sit_in_scroll_containers(page, report_dir):
     assert page.n_tables > 5
     assert page.tables_outside_wrap == 0

@@ -26,6 +26,8 @@ sections start them on purpose."""
 _SETEXT = re.compile(r"^\s{0,3}(=+|-+)\s*$")
 """A line that would turn the paragraph above it into a heading."""
 
+TOC_ID = "contents"
+"""id of the table of contents; every section heading links back to it."""
 STYLE = (
     "body{font-family:sans-serif;max-width:70em;margin:auto;padding:1em;"
     "line-height:1.4}p,li{overflow-wrap:break-word}"
@@ -35,6 +37,7 @@ STYLE = (
     "pre{overflow-x:auto;background:#f6f6f6;padding:.5em}"
     "img{max-width:100%;height:auto}nav.toc{border:1px solid #ccc;padding:.3em 1em;"
     "background:#fafafa}nav.toc ul{margin:.2em 0}"
+    "a.back{font-size:60%;text-decoration:none;color:#888;margin-left:.4em}"
 )
 
 
@@ -124,7 +127,11 @@ def to_html(markdown_text: str, out_dir: Path, title: str) -> str:
     body = body.replace("</table>", "</table></div>")
     body = _embed_figures(_fix_images(body), Path(out_dir))
     toc = md.toc.replace('<div class="toc">', "").rsplit("</div>", 1)[0]
-    nav = f'<nav class="toc" aria-label="Contents"><strong>Contents</strong>{toc}</nav>'
+    nav = (f'<nav class="toc" id="{TOC_ID}" aria-label="Contents">'
+           f"<strong>Contents</strong>{toc}</nav>")
+    body = re.sub(r"(<h2 [^>]*>.*?)(</h2>)",
+                  rf'\1 <a class="back" href="#{TOC_ID}" title="back to the contents">'
+                  r"&#8593;</a>\2", body)
     head, sep, rest = body.partition("</h1>")
     if not sep:
         body = nav + body
