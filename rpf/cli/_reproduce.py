@@ -34,7 +34,8 @@ def register(subparsers) -> None:
         "reproduce",
         help="write the reproduction report",
         description="Regenerate every table and figure of the thesis and the paper "
-        "into OUT/report.md and OUT/report.html (one self-contained file).",
+        "into PATH/report.md and PATH/report.html (one self-contained file); progress "
+        "goes to stderr.",
     )
     p.add_argument(
         "-o", "--out", default="report", metavar="PATH",
@@ -49,7 +50,8 @@ def register(subparsers) -> None:
         "--only",
         nargs="+",
         metavar="SECTION",
-        help="section module names, e.g. robot_models inverse_kinematics",
+        help="build only these sections (module names, e.g. robot_models "
+        "inverse_kinematics; a wrong name lists the valid ones)",
     )
     p.add_argument(
         "-q", "--quiet", action="store_true",
