@@ -35,8 +35,13 @@ DOC_FILES = sorted(
     [*REPO.glob("docs/*.md"), REPO / "README.md", *REPO.glob("examples/*.md")]
 )
 ROBOT_FILES = sorted(REPO.glob("robots/*.toml"))
-CODE_SUFFIXES = (".py", ".xml", ".urdf", ".toml")
-CODE_FILES = sorted(p for p in (REPO / "rpf").rglob("*") if p.suffix in CODE_SUFFIXES)
+CODE_SUFFIXES = (".py", ".xml", ".urdf", ".toml", ".txt", ".md", ".sh", ".yaml")
+CODE_FILES = sorted(
+    p for top in ("rpf", "bench", "examples", ".ci", "urdf_templates")
+    for p in (REPO / top).rglob("*")
+    if p.is_file() and (p.suffix in CODE_SUFFIXES or top == ".ci")
+    and "__pycache__" not in p.parts
+)
 
 
 def _hits(text: str, where: str) -> list[str]:
@@ -88,11 +93,10 @@ def test_docs_cite_public_sources_only():
     _assert_clean(hits)
 
 
-def test_package_code_and_templates_have_no_internal_names():
+def test_code_templates_bench_and_ci_have_no_internal_names():
     hits = []
+    assert len(CODE_FILES) > 100
     for p in CODE_FILES:
-        hits += _hits(p.read_text(encoding="utf-8"), p.relative_to(REPO).as_posix())
-    for p in sorted((REPO / "urdf_templates").glob("*")):
         hits += _hits(p.read_text(encoding="utf-8"), p.relative_to(REPO).as_posix())
     _assert_clean(hits)
 
