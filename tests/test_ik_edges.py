@@ -296,7 +296,7 @@ def test_property_every_library_robot_at_every_edge(rpf_library):
     rng = np.random.default_rng(2026)
     counts = dict(poses=0, rows=0, singular=0, merged=0)
     for robot in rpf_library:
-        _check_robot(robot, _edge_samples(robot, rng, 1, OFFSETS_RAD[::2]), counts)
+        _check_robot(robot, _edge_samples(robot, rng, 2), counts)
     assert counts["poses"] > 20 * len(rpf_library), counts
     assert counts["singular"] > 0 and counts["merged"] > 0, counts
 
