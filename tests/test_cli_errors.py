@@ -480,3 +480,20 @@ def test_cli_broken_pipe_exits_quietly_gh10():
     _, err = proc.communicate(timeout=60)
     assert "Traceback" not in err.decode() and "BrokenPipe" not in err.decode()
     assert proc.returncode == 0
+
+
+def test_ik_outside_limits_agrees_with_within_limits(rng):
+    """The CLI's per-joint marks and rpf.ik.within_limits select the same rows."""
+    import numpy as np
+
+    import rpf
+    from rpf.cli._ik import outside_limits
+
+    robot = rpf.load_robot(ROBOT)
+    for _ in range(20):
+        q = rng.uniform(robot.lower - 1.0, robot.upper + 1.0)
+        sol = rpf.ik.solve(robot, robot.fk(q))
+        inside = set(rpf.ik.within_limits(robot, sol).branch.tolist())
+        marked = {i for i in np.flatnonzero(sol.valid) if not outside_limits(
+            robot, sol.q[i])}
+        assert marked == inside

@@ -18,11 +18,6 @@ keeps a margin, while a wrong or degenerate frame (all zeros, two equal columns)
 deviates by order 1 and is rejected instead of being replaced by an arbitrary
 nearby rotation."""
 
-LIMIT_SLACK_RAD: float = 1e-12
-"""A joint value this far outside a limit still counts as inside (round-off); the
-same slack as ``rpf.ik.within_limits``."""
-
-
 def register(subparsers) -> None:
     """Add ``rpf ik``."""
     p = subparsers.add_parser(
@@ -81,7 +76,12 @@ def pose_from_args(args) -> np.ndarray:
 
 
 def outside_limits(robot, q: np.ndarray) -> list[int]:
-    """1-based joints of ``q`` [rad] outside the limits, also modulo 2 pi."""
+    """1-based joints of ``q`` [rad] outside the limits, also modulo 2 pi.
+
+    Uses the round-off slack of ``rpf.ik.within_limits`` (``LIMIT_SLACK_RAD``).
+    """
+    from rpf.ik._select import LIMIT_SLACK_RAD
+
     lo, hi = robot.lower - LIMIT_SLACK_RAD, robot.upper + LIMIT_SLACK_RAD
     two_pi = 2.0 * np.pi
     # the smallest q + 2 pi k above lo; inside when it is not above hi
