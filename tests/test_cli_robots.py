@@ -31,6 +31,7 @@ def test_cli_robots_markdown_matches_docs(capsys):
 def test_cli_show_prints_dh_in_mm_deg(capsys):
     assert main(["show", "abb_irb1400"]) == 0
     out = capsys.readouterr().out
+    assert "data: inertials no (dynamics), motors no" in out
     assert (
         "475.000" in out and "-90.000" in out and "K = (-1, +1, +1, -1, +1, +1)" in out
     )

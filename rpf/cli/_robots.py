@@ -94,6 +94,12 @@ def _cmd_show(args) -> int:
         f"RPF: {'yes' if r.is_rpf else 'no'}"
     )
     print(f"source: {r.source}")
+    reason = getattr(r, "rpf_reason", "")
+    if reason:
+        print(f"not RPF: {reason}")
+    print(f"data: inertials {_yes(r.inertials is not None)} (dynamics), motors "
+          f"{_yes(r.motors is not None)} (rpf motors, rpf simulate), velocity limits "
+          f"{_yes(np.isfinite(r.velocity_limit).all())}")
     rows = []
     for i in range(r.n):
         rows.append(
