@@ -128,9 +128,16 @@ def test_dh_edit_that_breaks_the_wrist_is_reported_not_raised():
     assert s.edit_dh(3, "a_mm", "30")
     summary = s.rpf_summary()
     assert summary["verdict"] == "not RPF" and "wrist" in summary["reason"]
-    assert not s.set_target(s.flange_pose())
-    assert s.message.startswith("IK:") and s.branches == []
     assert set(s.singularity()) >= {"manipulability", "sigma_min"}
+    # numerical IK instead of the eight branches
+    q_goal = np.deg2rad([10, 30, -120, 20, 40, 50])
+    T = s.robot.fk(q_goal)
+    assert s.set_target(T), s.message
+    assert s.branches == [] and "closed form does not apply" in s.message
+    ref = ik.solve_numeric(s.robot, T, s.q)
+    np.testing.assert_array_equal(s.numeric.q, ref.q)
+    assert s.numeric.converged and s.apply_numeric()
+    np.testing.assert_allclose(s.flange_pose(), T, atol=1e-6)
 
 
 # --- move -----------------------------------------------------------------------------
@@ -397,8 +404,9 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
             if app.state.robot.is_rpf:
                 assert app.ik_md.content.count("| A=") == 8
             else:
-                assert "no target" in app.ik_md.content
-                assert app.state.message.startswith("IK:")
+                assert "numerical IK" in app.ik_md.content
+                assert app.numeric_button.visible
+                assert "closed form does not apply" in app.state.message
             assert app.sim_button.visible == app.state.can_simulate
         app._open("no_such_robot")
         assert "cannot open" in app.status.content

@@ -289,6 +289,14 @@ def test_path_record_solve_and_simulate(page, studio):
         _wait(lambda k=k: len(state.path_points) == k + 1, f"point {k + 1}")
     page.get_by_role("button", name="Solve path (IK)").click()
     page.get_by_text("path solved: 2 of 2 points").first.wait_for()
+    end = state.path_solution.q[-1]
+    assert studio.play_thread is None
+    page.get_by_role("button", name="Play").click()
+    _wait(lambda: studio.play_thread is not None, "the playback to start")
+    studio.play_thread.join(timeout=60)
+    np.testing.assert_allclose(state.q, end, atol=1e-9)
+    _wait(lambda: abs(studio.sliders[0].value - np.rad2deg(end[0])) < 0.05,
+          "the sliders at the end of the path")
     page.get_by_role("button", name="Simulate closed loop").click()
     page.get_by_text("tracking error [deg]").first.wait_for(timeout=60_000)
     page.get_by_text("motor voltage [V]").first.wait_for()

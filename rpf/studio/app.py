@@ -43,7 +43,7 @@ class Studio(PathTab):
 
         self.state = state
         self.lock = threading.RLock()
-        self._playing = threading.Event()
+        self.play_thread: threading.Thread | None = None  # the Path tab's playback
         self._quiet = False  # True while the app itself sets widget values
         with contextlib.redirect_stdout(io.StringIO()):  # viser prints its own box
             self.server = viser.ViserServer(host=host, port=port, verbose=False)
@@ -65,7 +65,7 @@ class Studio(PathTab):
 
     def stop(self) -> None:
         """Stop serving."""
-        self._playing.clear()
+        self.stop_play()
         self.server.stop()
 
     # --- helpers ----------------------------------------------------------------------
@@ -115,6 +115,9 @@ class Studio(PathTab):
                                    for i in range(8)]
             for i, b in enumerate(self.branch_buttons):
                 b.on_click(lambda _e, i=i: self._apply_branch(i))
+            self.numeric_button = gui.add_button("Go to the numerical solution",
+                                                 visible=False)
+            self.numeric_button.on_click(lambda _e: self._apply_numeric())
         self.scene.target.on_update(lambda _e: self._target_from_gizmo())
         with self.tab["Workspace"]:
             self.ws_mesh = gui.add_checkbox("Envelope mesh (1-2-3)", False)
@@ -216,6 +219,7 @@ class Studio(PathTab):
 
     # --- callbacks --------------------------------------------------------------------
     def _open(self, source) -> None:
+        self.stop_play()
         with self.lock:
             if self.state.open(source):
                 self._build_robot()
@@ -285,8 +289,22 @@ class Studio(PathTab):
         st = self.state
         bs = st.branches
         self.scene.show_branches(st.robot, bs, self._apply_branch)
+        for b in self.branch_buttons:
+            b.visible = st.robot.is_rpf
+        r = st.numeric
+        self.numeric_button.visible = r is not None
+        if r is not None:
+            self.numeric_button.disabled = not r.converged
+            self.ik_md.content = (
+                "**numerical IK** (`rpf.ik.solve_numeric`, closed form does not "
+                f"apply): {'converged' if r.converged else 'not converged'}, "
+                f"{r.iterations} iterations, position error "
+                f"{1000 * r.error_pos:.3g} mm, orientation error "
+                f"{np.rad2deg(r.error_rot):.3g} deg\n\nq [deg]: "
+                f"{_fmt_vec(np.rad2deg(r.q))}")
         if not bs:
-            self.ik_md.content = "no target yet"
+            if r is None:
+                self.ik_md.content = "no target yet"
             for b in self.branch_buttons:
                 b.label, b.disabled = "-", True
             return
@@ -301,6 +319,13 @@ class Studio(PathTab):
     def _apply_branch(self, i: int) -> None:
         with self.lock:
             if self.state.apply_branch(i):
+                self._set_sliders()
+                self._refresh()
+            self._show_status()
+
+    def _apply_numeric(self) -> None:
+        with self.lock:
+            if self.state.apply_numeric():
                 self._set_sliders()
                 self._refresh()
             self._show_status()

@@ -88,10 +88,12 @@ class PathTab:
                 self._show_status()
                 return
 
+        self.stop_play()
+        stop = self._play_stop = threading.Event()
+
         def run():
-            self._playing.set()
             for q in frames:
-                if not self._playing.is_set():
+                if stop.is_set():
                     return
                 with self.lock:
                     self.state.set_q(q)
@@ -101,7 +103,15 @@ class PathTab:
                 self._set_sliders()
                 self._refresh()
 
-        threading.Thread(target=run, daemon=True).start()
+        self.play_thread = threading.Thread(target=run, daemon=True)
+        self.play_thread.start()
+
+    def stop_play(self) -> None:
+        """Stop a running playback (call without holding the lock)."""
+        t = getattr(self, "play_thread", None)
+        if t is not None and t.is_alive():
+            self._play_stop.set()
+            t.join(timeout=10)
 
     def _simulate(self) -> None:
         from viser import uplot

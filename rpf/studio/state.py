@@ -114,6 +114,7 @@ class StudioState(PathMixin):
         self.message = ""
         self.target: np.ndarray | None = None
         self.ik = None
+        self.numeric = None
         self._set_robot(open_robot(DEFAULT_ROBOT if robot is None else robot))
 
     # --- robot ----------------------------------------------------------------------
@@ -124,6 +125,7 @@ class StudioState(PathMixin):
                          self.lower, self.upper)
         self.target = None
         self.ik = None
+        self.numeric = None
         self._swept = None
         self.reset_path()
 
@@ -311,19 +313,46 @@ class StudioState(PathMixin):
 
     # --- inverse kinematics -----------------------------------------------------------
     def set_target(self, T) -> bool:
-        """Solve the eight branches of target pose T [m]; False + message on error."""
+        """Solve target pose T [m]; False + message on error.
+
+        An RPF arm gets its eight closed-form branches (`branches`); any other arm
+        one numerical solution from the current joints (`numeric`, from
+        `rpf.ik.solve_numeric`), with the reason the closed form does not apply.
+        """
         from rpf import ik
 
+        self.target, self.ik, self.numeric = None, None, None
         try:
             T = tf.check_pose(T, "target pose")
-            self.robot.check_rpf()
-            self.ik = ik.solve(self.robot, T, q_seed=self.q_full)
+            if self.robot.is_rpf:
+                self.ik = ik.solve(self.robot, T, q_seed=self.q_full)
+            else:
+                self.numeric = ik.solve_numeric(self.robot, T, self.q)
         except ValueError as exc:
-            self.target, self.ik = None, None
+            self.ik = self.numeric = None
             self.message = f"IK: {exc}"
             return False
         self.target = np.array(T)
-        self.message = f"IK: {int(self.ik.n_valid)} of 8 branches exist"
+        if self.ik is not None:
+            self.message = f"IK: {int(self.ik.n_valid)} of 8 branches exist"
+        else:
+            r = self.numeric
+            self.message = (
+                f"IK: closed form does not apply ({self.rpf_summary()['reason']}); "
+                f"numerical IK from the current joints "
+                f"{'converged' if r.converged else 'did not converge'} in "
+                f"{r.iterations} iterations, position error "
+                f"{1000 * r.error_pos:.3g} mm")
+        return True
+
+    def apply_numeric(self) -> bool:
+        """Put the arm on the numerical solution if it converged; False + message."""
+        r = self.numeric
+        if r is None or not r.converged:
+            self.message = "no converged numerical IK solution"
+            return False
+        self.q = np.clip(r.q, self.lower, self.upper)
+        self.message = "arm moved to the numerical IK solution"
         return True
 
     @property
