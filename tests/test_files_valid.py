@@ -168,3 +168,67 @@ def test_robot_file_unreadable_names_file_gh10(tmp_path):
                                      "[[1, 'a']]\n")
     with pytest.raises(RobotFileError, match=r"key 'matrix' in \[coupling\]"):
         rpf.load_robot(tmp_path / "m.toml")
+
+
+N_MUTATIONS = 300
+"""Randomly mutated robot files per default run (a larger sample runs under -m slow)."""
+MUTANT_VALUES = [5, -1, 0, 1.5, "x", "", True, [], [1], [1, 2], [[1, 2], [3]], {},
+                 {"a": 1}, float("nan"), float("inf"), 1e300, -1e300, ["a", "b"],
+                 [[1.0] * 6] * 6, [1e300] * 6]
+"""Values a mutation writes in place of a key (wrong types, shapes, magnitudes)."""
+
+
+def _key_paths(d, pre=()):
+    items = d.items() if isinstance(d, dict) else (
+        enumerate(d) if isinstance(d, list) else ())
+    for k, v in items:
+        yield pre + (k,)
+        yield from _key_paths(v, pre + (k,))
+
+
+def _mutate_and_load(rng, count: int) -> int:
+    import copy
+
+    from rpf.formats.toml_read import robot_from_dict
+
+    names = ["puma560", "abb_irb1400", "fanuc_arcmate120il", "puma560_thesis",
+             "planar_redundant_proposed"]
+    docs = [tomllib.loads(rpf.formats.toml_read.robot_path(n).read_text())
+            for n in names]
+    loaded = 0
+    for _ in range(count):
+        doc = copy.deepcopy(docs[int(rng.integers(len(docs)))])
+        paths = list(_key_paths(doc))
+        path = paths[int(rng.integers(len(paths)))]
+        table = doc
+        for k in path[:-1]:
+            table = table[k]
+        if rng.random() < 0.15 and isinstance(table, dict):
+            del table[path[-1]]
+        else:
+            table[path[-1]] = copy.deepcopy(
+                MUTANT_VALUES[int(rng.integers(len(MUTANT_VALUES)))])
+        try:
+            robot_from_dict(doc, "mutant.toml")
+            loaded += 1
+        except RobotFileError as exc:  # the only error a bad file may give
+            assert str(exc).startswith("mutant.toml: "), exc
+    return loaded
+
+
+def test_mutated_robot_files_give_robot_file_errors_only_gh10(rng):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # data warnings of the valid mutants
+        loaded = _mutate_and_load(rng, N_MUTATIONS)
+    assert 0 < loaded < N_MUTATIONS  # both kinds occur
+
+
+@pytest.mark.slow
+def test_mutated_robot_files_large_sample_gh10(rng):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        _mutate_and_load(rng, 20 * N_MUTATIONS)
