@@ -398,7 +398,7 @@ def solve_batch(robot: Robot, T, q_seed=None) -> IKSolutions:
     if jit is not None and isinstance(T, np.ndarray) and T.ndim == 3:
         fast = jit.batch(P, T, _refs(P, q_seed, (T.shape[0],)))
     if fast is not None:
-        q, valid, sing = fast
+        T, q, valid, sing = fast
     else:
         T = tf.repair_pose(T, "T")
         if T.ndim != 3:

@@ -288,8 +288,9 @@ def _frame0(Binv, Tinv, T, out):
 
 @nb.njit(**_INLINE)
 def _pose_ok(C, T) -> bool:
-    """`_pose_rows` of `rpf.ik._closed`: T is clearly a pose (errors below half
-    the tolerance of `rpf.transforms.check_pose`, translation finite)."""
+    """`_pose_rows` of `rpf.ik._closed`: T is clearly a pose that
+    `rpf.transforms.repair_pose` keeps as it is (errors below half its
+    ``ROTATION_EXACT_TOL``, translation finite)."""
     r0, r1, r2, p0 = T[0, 0], T[0, 1], T[0, 2], T[0, 3]
     r3, r4, r5, p1 = T[1, 0], T[1, 1], T[1, 2], T[1, 3]
     r6, r7, r8, p2 = T[2, 0], T[2, 1], T[2, 2], T[2, 3]
@@ -317,7 +318,7 @@ def solve_many(C, Binv, Tinv, T, refs, q, valid, sing, flags):
     ``refs`` (N, 3) or (1, 3): theta1, theta2, theta4 references; outputs
     q (N, 8, 6), valid, sing (N, 8) and flags (N,) are filled in place: bit 0
     of a flag when a label is near its tie (`_settle`), bit 1 when the pose is
-    not clearly valid (`rpf.transforms.check_pose` decides). ``Binv`` / ``Tinv``:
+    not clearly exact (`rpf.transforms.repair_pose` decides). ``Binv`` / ``Tinv``:
     the inverse base and tool (4, 4), or (0, 4) for none.
     """
     T06 = np.empty((4, 4))
@@ -396,11 +397,13 @@ def one(P, T, refs):
 
 
 def batch(P, T, refs):
-    """``(q, valid, sing)`` of `solve_batch` for poses T (N, 4, 4), or None.
+    """``(T, q, valid, sing)`` of `solve_batch` for poses T (N, 4, 4), or None.
 
     None when T is not a float64 (N, 4, 4) array (the caller's checks and numpy
     kernel take over). ``refs``: `_refs` for (N,). Poses that are not clearly
-    valid go to `rpf.transforms.check_pose`, which raises or accepts them.
+    exact go to `rpf.transforms.repair_pose`, which raises, repairs them (with
+    a warning; they are solved again) or accepts them; the returned T holds
+    the repaired poses.
     """
     if (type(T) is not np.ndarray or T.dtype is not _FLOAT or T.ndim != 3
             or T.shape[1:] != (4, 4)):
@@ -419,10 +422,18 @@ def batch(P, T, refs):
     flags = np.empty(N, dtype=np.int8)
     solve_many(C, Binv, Tinv, T, r, q, valid, sing, flags)
     if N and flags.max() > 0:
-        if flags.max() > 1:  # not clearly poses: solve_batch's numpy path decides
-            return None  # (rpf.transforms.repair_pose: raise, repair or accept)
+        if flags.max() > 1:
+            bad = np.flatnonzero(flags > 1)
+            fixed = np.ascontiguousarray(tf.repair_pose(T[bad], "T"))
+            sub = [np.empty((len(bad),) + a.shape[1:], a.dtype)
+                   for a in (q, valid, sing, flags)]
+            solve_many(C, Binv, Tinv, fixed, r if r is default else r[bad], *sub)
+            q[bad], valid[bad], sing[bad], flags[bad] = sub
+            flags[bad] &= 1
+            T = T.copy()
+            T[bad] = fixed
         from rpf.ik._closed import _settle
 
         for i in np.flatnonzero(flags & 1).tolist():
             q[i], valid[i], sing[i] = _settle(P, q[i], valid[i], sing[i])
-    return q, valid, sing
+    return T, q, valid, sing
