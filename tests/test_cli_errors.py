@@ -122,11 +122,16 @@ def _has_required(sp) -> bool:
         g.required for g in sp._mutually_exclusive_groups)
 
 
+class TooSlow(BaseException):
+    """Raised by the alarm; a BaseException so that main cannot report it as a
+    user error (TimeoutError is an OSError, which main catches)."""
+
+
 @contextlib.contextmanager
 def _time_limit(argv):
     def stop(signum, frame):
-        raise TimeoutError(f"rpf {' '.join(argv)} took more than {CALL_TIMEOUT_S} s: "
-                           "check the arguments (and outputs) before long work")
+        raise TooSlow(f"rpf {' '.join(argv)} took more than {CALL_TIMEOUT_S} s: "
+                      "check the arguments (and outputs) before long work")
 
     old = signal.signal(signal.SIGALRM, stop)
     signal.alarm(CALL_TIMEOUT_S)
