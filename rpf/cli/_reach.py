@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rpf.cli._common import print_table
+from rpf.cli._common import check_writable, print_table
 
 GRID_AXES: tuple[str, ...] = ("x", "y", "z", "yaw")
 """Axes of ``--grid`` in order: x, y, z [mm] and yaw [deg]."""
@@ -71,25 +71,20 @@ def parse_grid(text: str) -> dict:
     return out
 
 
-def _check_out(path: str, suffixes) -> Path:
+def _check_out(path: str, flag: str, suffixes) -> Path:
     p = Path(path)
     if p.suffix not in suffixes:
-        raise ValueError(f"{path}: the file type must be one of {', '.join(suffixes)}")
-    try:
-        from rpf.cli._common import check_writable
-    except ImportError:  # pragma: no cover - the shared helper arrives with issue 10
-        if p.is_dir() or not p.parent.is_dir():
-            raise ValueError(f"cannot write {path}: no such folder or a folder") from None
-        return p
-    check_writable(p)
-    return p
+        raise ValueError(f"{flag} {path}: the file type must be one of "
+                         f"{', '.join(suffixes)}")
+    return check_writable(p, flag)
 
 
 def _cmd_reach(args) -> int:
     from rpf import reach
 
-    out = _check_out(args.out, OUT_SUFFIXES) if args.out else None
-    plot = _check_out(args.plot, (".png", ".pdf", ".svg")) if args.plot else None
+    out = _check_out(args.out, "-o/--out", OUT_SUFFIXES) if args.out else None
+    plot = (_check_out(args.plot, "--plot", (".png", ".pdf", ".svg")) if args.plot
+            else None)
     if args.top < 1:
         raise ValueError(f"--top must be at least 1, got {args.top}")
     robots = [s.strip() for s in args.robots.split(",") if s.strip()]
