@@ -101,7 +101,8 @@ def pose_error(T) -> np.ndarray:
     T = np.asarray(T, dtype=float)
     R = T[..., :3, :3]
     ortho = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-2, -1))
-    det = np.abs(np.linalg.det(R) - 1.0)
+    c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
+    det = np.abs(np.sum(c0 * np.cross(c1, c2), axis=-1) - 1.0)
     last = np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0])).max(axis=-1)
     return np.maximum(np.maximum(ortho, det), last)
 
@@ -126,8 +127,10 @@ def repair_pose(T, name: str = "pose") -> np.ndarray:
     >>> float(pose_error(fixed)) < 1e-15, caught[0].category.__name__
     (True, 'NonOrthonormalWarning')
     """
-    T = check_pose(T, name)
+    T = check_finite(T, name, (..., 4, 4))
     err = pose_error(T)
+    if np.any(err > ROTATION_ORTHO_TOL):
+        check_pose(T, name)  # raises with the message of check_pose
     bad = err > ROTATION_EXACT_TOL
     if not np.any(bad):
         return T
