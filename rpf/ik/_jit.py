@@ -42,7 +42,11 @@ _EXTRA = ("wrist_tol", "label_check", "pi", "inv_two_pi", "two_pi", "pose_tol")
     len(FIELDS) + len(_EXTRA))
 OFFSET = len(FIELDS) + len(_EXTRA)
 SIGN = OFFSET + 6
-SIZE = SIGN + 6
+HAS_BASE, HAS_TOOL = SIGN + 6, SIGN + 7  # 1.0 when base / tool is not identity
+BASE_INV = SIGN + 8  # the inverse base (16, row-major), then the inverse tool
+TOOL_INV = BASE_INV + 16
+REFS = TOOL_INV + 16  # theta1, theta2, theta4 references without a seed
+SIZE = REFS + 3
 
 _OPTS = {"cache": True, "nogil": True, "error_model": "numpy"}
 _INLINE = dict(_OPTS, inline="always")
@@ -58,7 +62,12 @@ def pack(P) -> np.ndarray:
     C[:len(FIELDS)] = [float(getattr(P, f)) for f in FIELDS]
     C[len(FIELDS):OFFSET] = extra
     C[OFFSET:SIGN] = P.offset
-    C[SIGN:SIZE] = P.sign
+    C[SIGN:HAS_BASE] = P.sign
+    for flag, at, M in ((HAS_BASE, BASE_INV, P.base_inv),
+                        (HAS_TOOL, TOOL_INV, P.tool_inv)):
+        C[flag] = 0.0 if M is None else 1.0
+        C[at:at + 16] = np.eye(4).ravel() if M is None else np.ravel(M)
+    C[REFS:SIZE] = P.offset1, P.offset2, P.offset4
     return C
 
 
@@ -266,24 +275,25 @@ def _pose(C, T, refs, q, valid, sing):
 
 
 @nb.njit(**_INLINE)
-def _frame0(Binv, Tinv, T, out):
-    """out <- Binv @ T @ Tinv (each a 4 x 4 product in index order; an empty
-    Binv or Tinv stands for the identity)."""
+def _frame0(C, T, out):
+    """out <- base^-1 @ T @ tool^-1 of the inverses in C (each a 4 x 4 product
+    with its sums in index order; an identity base or tool is skipped)."""
     for r in range(4):
         for c in range(4):
             out[r, c] = T[r, c]
-    if Binv.shape[0] == 4:
+    if C[HAS_BASE] != 0.0:
         for c in range(4):
             t0, t1, t2, t3 = out[0, c], out[1, c], out[2, c], out[3, c]
             for r in range(4):
-                out[r, c] = (Binv[r, 0] * t0 + Binv[r, 1] * t1 + Binv[r, 2] * t2
-                             + Binv[r, 3] * t3)
-    if Tinv.shape[0] == 4:
+                m = BASE_INV + 4 * r
+                out[r, c] = C[m] * t0 + C[m + 1] * t1 + C[m + 2] * t2 + C[m + 3] * t3
+    if C[HAS_TOOL] != 0.0:
         for r in range(4):
             t0, t1, t2, t3 = out[r, 0], out[r, 1], out[r, 2], out[r, 3]
             for c in range(4):
-                out[r, c] = (t0 * Tinv[0, c] + t1 * Tinv[1, c] + t2 * Tinv[2, c]
-                             + t3 * Tinv[3, c])
+                m = TOOL_INV + c
+                out[r, c] = (t0 * C[m] + t1 * C[m + 4] + t2 * C[m + 8]
+                             + t3 * C[m + 12])
 
 
 @nb.njit(**_INLINE)
@@ -304,44 +314,42 @@ def _pose_ok(C, T) -> bool:
     return err <= C[POSE_TOL] and abs(p0) + abs(p1) + abs(p2) < np.inf
 
 
-_SIG_MANY = nb.void(nb.float64[::1], nb.float64[:, ::1], nb.float64[:, ::1],
-                    nb.float64[:, :, :], nb.float64[:, :], nb.float64[:, :, ::1],
-                    nb.boolean[:, ::1], nb.boolean[:, ::1], nb.int8[::1])
-_SIG_ONE = nb.int64(nb.float64[::1], nb.float64[:, ::1], nb.float64[:, ::1],
-                    nb.float64[:, :], nb.float64[:, :], nb.float64[:, ::1])
+_SIG_MANY = nb.void(nb.float64[::1], nb.float64[:, :, :], nb.float64[:, :],
+                    nb.float64[:, :, ::1], nb.boolean[:, ::1], nb.boolean[:, ::1],
+                    nb.int8[::1])
+_SIG_ONE = nb.int64(nb.float64[::1], nb.float64[:, :], nb.float64[:, ::1])
 
 
 @nb.njit(_SIG_MANY, **_OPTS)
-def solve_many(C, Binv, Tinv, T, refs, q, valid, sing, flags):
+def solve_many(C, T, refs, q, valid, sing, flags):
     """All eight branches of N poses T (N, 4, 4) of the robot's end frame.
 
     ``refs`` (N, 3) or (1, 3): theta1, theta2, theta4 references; outputs
     q (N, 8, 6), valid, sing (N, 8) and flags (N,) are filled in place: bit 0
     of a flag when a label is near its tie (`_settle`), bit 1 when the pose is
-    not clearly exact (`rpf.transforms.repair_pose` decides). ``Binv`` / ``Tinv``:
-    the inverse base and tool (4, 4), or (0, 4) for none.
+    not clearly exact (`rpf.transforms.repair_pose` decides).
     """
     T06 = np.empty((4, 4))
     one = refs.shape[0] == 1
     for k in range(T.shape[0]):
-        _frame0(Binv, Tinv, T[k], T06)
+        _frame0(C, T[k], T06)
         ref = refs[0] if one else refs[k]
         check = _pose(C, T06, ref, q[k], valid[k], sing[k])
         flags[k] = (0 if _pose_ok(C, T[k]) else 2) + (1 if check else 0)
 
 
 @nb.njit(_SIG_ONE, **_OPTS)
-def solve_one(C, Binv, Tinv, T, refs, q):
-    """One pose T (4, 4) into q (8, 6); returns -1 when T is not clearly a pose
-    (nothing computed), else ``check + 2 valid_mask + 512 sing_mask`` (bit i of
-    a mask is row i)."""
+def solve_one(C, T, q):
+    """One pose T (4, 4) into q (8, 6), references from C; returns -1 when T is
+    not clearly a pose (nothing computed), else ``check + 2 valid_mask + 512
+    sing_mask`` (bit i of a mask is row i)."""
     if not _pose_ok(C, T):
         return -1
     T06 = np.empty((4, 4))
-    _frame0(Binv, Tinv, T, T06)
+    _frame0(C, T, T06)
     valid = np.empty(8, dtype=np.bool_)
     sing = np.empty(8, dtype=np.bool_)
-    out = 1 if _pose(C, T06, refs[0], q, valid, sing) else 0
+    out = 1 if _pose(C, T06, C[REFS:SIZE], q, valid, sing) else 0
     for i in range(8):
         if valid[i]:
             out += 2 << i
@@ -352,8 +360,7 @@ def solve_one(C, Binv, Tinv, T, refs, q):
 
 # --- Python front ends (called by rpf.ik._closed.solve / solve_batch) ---------------
 _FLOAT = np.dtype(np.float64)
-_NO_MATRIX = np.zeros((0, 4))
-_CONSTS: dict[int, tuple] = {}  # id(P) -> (P, C, Binv, Tinv, default refs)
+_CONSTS: dict[int, tuple] = {}  # id(P) -> (P, C, default refs (1, 3))
 _MAX_CACHED = 512
 _MASKS = [[bool(m >> i & 1) for i in range(8)] for m in range(256)]
 
@@ -363,12 +370,8 @@ def _consts(P) -> tuple:
     if entry is None or entry[0] is not P:
         if len(_CONSTS) >= _MAX_CACHED:  # robots come and go: stay bounded
             _CONSTS.clear()
-        Binv = _NO_MATRIX if P.base_inv is None else np.ascontiguousarray(
-            P.base_inv, dtype=float)
-        Tinv = _NO_MATRIX if P.tool_inv is None else np.ascontiguousarray(
-            P.tool_inv, dtype=float)
-        refs = np.array([[P.offset1, P.offset2, P.offset4]])
-        entry = _CONSTS[id(P)] = (P, pack(P), Binv, Tinv, refs)
+        C = pack(P)
+        entry = _CONSTS[id(P)] = (P, C, C[None, REFS:SIZE].copy())
     return entry
 
 
@@ -381,11 +384,12 @@ def one(P, T, refs):
     """
     if type(T) is not np.ndarray or T.dtype is not _FLOAT or T.shape != (4, 4):
         return None
-    _, C, Binv, Tinv, default = _consts(P)
-    r = default if refs[0] is P.offset1 and refs[1] is P.offset2 and (
-        refs[2] is P.offset4) else np.array([refs], dtype=float)
+    C = _consts(P)[1]
+    if not (refs[0] is P.offset1 and refs[1] is P.offset2 and refs[2] is P.offset4):
+        C = C.copy()
+        C[REFS:SIZE] = refs
     q = np.empty((8, 6))
-    code = solve_one(C, Binv, Tinv, T, r, q)
+    code = solve_one(C, T, q)
     if code < 0:
         return None
     valid, sing = _MASKS[code >> 1 & 255], _MASKS[code >> 9 & 255]
@@ -408,7 +412,7 @@ def batch(P, T, refs):
     if (type(T) is not np.ndarray or T.dtype is not _FLOAT or T.ndim != 3
             or T.shape[1:] != (4, 4)):
         return None
-    _, C, Binv, Tinv, default = _consts(P)
+    _, C, default = _consts(P)
     N = T.shape[0]
     if refs[0] is P.offset1 and refs[1] is P.offset2 and refs[2] is P.offset4:
         r = default
@@ -420,14 +424,14 @@ def batch(P, T, refs):
     valid = np.empty((N, 8), dtype=bool)
     sing = np.empty((N, 8), dtype=bool)
     flags = np.empty(N, dtype=np.int8)
-    solve_many(C, Binv, Tinv, T, r, q, valid, sing, flags)
+    solve_many(C, T, r, q, valid, sing, flags)
     if N and flags.max() > 0:
         if flags.max() > 1:
             bad = np.flatnonzero(flags > 1)
             fixed = np.ascontiguousarray(tf.repair_pose(T[bad], "T"))
             sub = [np.empty((len(bad),) + a.shape[1:], a.dtype)
                    for a in (q, valid, sing, flags)]
-            solve_many(C, Binv, Tinv, fixed, r if r is default else r[bad], *sub)
+            solve_many(C, fixed, r if r is default else r[bad], *sub)
             q[bad], valid[bad], sing[bad], flags[bad] = sub
             flags[bad] &= 1
             T = T.copy()
