@@ -91,8 +91,10 @@ def classify(name: str, a, d, alpha, coupled: bool) -> RpfClass:
         ks.append(k)
         nominal.append(nom)
         trig = _TWISTS[i][0]
+        value_deg = np.rad2deg(float(alpha[i]))
         text = (f"alpha{i + 1} is {np.rad2deg(dev):.3g} deg off "
-                f"{np.rad2deg(nom):+.0f} deg (K{i + 1} = {trig}(alpha{i + 1}) = "
+                f"{np.rad2deg(nom):.0f} deg (alpha{i + 1} = {value_deg:.9g} deg, "
+                f"K{i + 1} = {trig}(alpha{i + 1}) = "
                 f"{float(getattr(np, trig)(alpha[i])):.9g})")
         if dev > NEAR_RPF_TWIST_TOL_RAD:
             problems.append(text)
