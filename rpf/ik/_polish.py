@@ -136,12 +136,15 @@ def _duplicates(q, valid, preferred) -> np.ndarray:
     `POLISH_DUPLICATE_RAD` (of each group the first preferred row, else the
     first row, is not flagged)."""
     dup = np.zeros(valid.shape, bool)
-    for i in range(q.shape[0]):
+    qz = np.where(valid[..., None], q, 0.0)
+    gap = np.abs(tf.wrap_to_pi(qz[:, :, None] - qz[:, None, :])).max(axis=-1)
+    close = (gap <= POLISH_DUPLICATE_RAD) & valid[:, :, None] & valid[:, None, :]
+    close[:, np.arange(8), np.arange(8)] = False
+    for i in np.flatnonzero(close.any(axis=(1, 2))).tolist():
         rows = np.flatnonzero(valid[i]).tolist()
         kept: list[int] = []
         for r in sorted(rows, key=lambda r: not preferred[i, r]):
-            gaps = [np.abs(tf.wrap_to_pi(q[i, r] - q[i, k])).max() for k in kept]
-            if min(gaps, default=np.inf) <= POLISH_DUPLICATE_RAD:
+            if any(close[i, r, k] for k in kept):
                 dup[i, r] = True
             else:
                 kept.append(r)
