@@ -410,6 +410,14 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
             assert app.sim_button.visible == app.state.can_simulate
         app._open("no_such_robot")
         assert "cannot open" in app.status.content
+        # dragging the target gizmo (as the browser reports it) solves the IK
+        app._open("kuka_kr16_2")
+        assert app.pick.value == "kuka_kr16_2"
+        T = app.state.robot.fk(np.deg2rad([10, -60, 100, 20, 30, 40]))
+        app.scene.show_target(T)
+        app._target_from_gizmo()
+        np.testing.assert_allclose(app.state.target, T, atol=1e-9)
+        assert app.ik_md.content.count("| A=") == 8
     finally:
         app.stop()
 

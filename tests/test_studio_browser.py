@@ -278,6 +278,20 @@ def test_invalid_dh_entry_shows_a_message_and_the_server_keeps_serving(page, stu
           "the original a2")
 
 
+def test_export_buttons_download_the_library_text(page, studio):
+    _tab(page, "Define")
+    robot = studio.state.robot
+    for label, func in (("URDF", rpf.to_urdf), ("MJCF", getattr(rpf, "to_mjcf", None))):
+        if func is None:
+            assert page.get_by_role("button", name=f"Export {label}").count() == 0
+            continue
+        with page.expect_download() as info:
+            page.get_by_role("button", name=f"Export {label}").click()
+        text = Path(info.value.path()).read_text(encoding="utf-8")
+        assert text == func(robot)
+        assert info.value.suggested_filename == studio.state.exports()[label][0]
+
+
 def test_path_record_solve_and_simulate(page, studio):
     state = studio.state
     _tab(page, "Path")

@@ -86,9 +86,11 @@ class Studio(PathTab):
         gui = self.server.gui
         with self.tab["Robot"]:
             names = rpf.list_robots()
+            first = self.state.library_name or names[0]
             self.pick = gui.add_dropdown("Library robot", tuple(names),
-                                         initial_value=names[0])
-            self.pick.on_update(lambda _e: self._open(self.pick.value))
+                                         initial_value=first)
+            self.pick.on_update(lambda _e: None if self._quiet else
+                                self._open(self.pick.value))
             self.file = gui.add_text("File (.toml/.urdf/.xacro)", "")
             gui.add_button("Open file").on_click(lambda _e: self._open(self.file.value))
             self.upload = gui.add_upload_button("Upload a robot file / URDF / xacro")
@@ -199,8 +201,8 @@ class Studio(PathTab):
             "| joint | a [mm] | d [mm] | alpha [deg] | offset [deg] | sign | "
             f"limits [deg] |\n|---|---|---|---|---|---|---|\n{rows}\n\n"
             f"source: {r.source or '-'}")
-        self.define_msg.content = (f"K = {s['K']}, kind: {s['kind']}, {s['verdict']}"
-                                   f"{reason}")
+        self._define_text = f"K = {s['K']}, kind: {s['kind']}, {s['verdict']}{reason}"
+        self.define_msg.content = self._define_text
         self.scene.show_arm(st.q)
         xyz, rpy = st.pose_readout()
         self.pose_md.content = (f"**End frame**\n\nxyz [mm]: {_fmt_vec(xyz)}\n\n"
@@ -223,6 +225,10 @@ class Studio(PathTab):
         with self.lock:
             if self.state.open(source):
                 self._build_robot()
+                if self.state.library_name:
+                    self._quiet = True
+                    self.pick.value = self.state.library_name
+                    self._quiet = False
             self._show_status()
 
     def _upload(self) -> None:
@@ -239,8 +245,8 @@ class Studio(PathTab):
             if self.state.edit_dh(row, key, handle.value):
                 self.scene.set_robot(self.state.robot)
                 self._refresh()
-            self.define_msg.content = f"**{self.state.message}**\n\n" + \
-                self.define_msg.content.split("\n\n", 1)[-1]
+            self.define_msg.content = (f"**{self.state.message}**\n\n"
+                                       f"{self._define_text}")
             self._show_status()
 
     def _from_sliders(self) -> None:
@@ -353,7 +359,8 @@ class Studio(PathTab):
         with self.lock:
             out = self.state.export(label)
             if out is not None and client is not None:
-                client.send_file_download(out[0], out[1].encode())
+                client.send_file_download(out[0], out[1].encode(),
+                                          save_immediately=True)
                 self.state.message = f"exported {out[0]}"
             self._show_status()
 

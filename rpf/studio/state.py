@@ -115,7 +115,9 @@ class StudioState(PathMixin):
         self.target: np.ndarray | None = None
         self.ik = None
         self.numeric = None
-        self._set_robot(open_robot(DEFAULT_ROBOT if robot is None else robot))
+        source = DEFAULT_ROBOT if robot is None else robot
+        self._set_robot(open_robot(source))
+        self.library_name = _library_name(source)
 
     # --- robot ----------------------------------------------------------------------
     def _set_robot(self, robot: Robot) -> None:
@@ -137,6 +139,7 @@ class StudioState(PathMixin):
             self.message = f"cannot open {source!s}: {exc}"
             return False
         self._set_robot(robot)
+        self.library_name = _library_name(source)
         self.message = f"opened {robot.name}"
         return True
 
@@ -448,6 +451,11 @@ def _dumps(robot: Robot) -> str:
     from rpf.formats.toml_write import dumps
 
     return dumps(robot)
+
+
+def _library_name(source) -> str:
+    """``source`` when it names a library robot, else ""."""
+    return source if isinstance(source, str) and source in rpf.list_robots() else ""
 
 
 def open_robot(source) -> Robot:
