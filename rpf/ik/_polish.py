@@ -24,9 +24,11 @@ POLISH_TOL_RAD: float = 1e-12
 """Orientation error [rad] below which a polished row counts as converged."""
 POLISH_MAX_ITER: int = 30
 """Newton steps before an unconverged row is declared invalid (NaN). Measured on
-the library's arms with twists 0.01-0.5 deg off: convergence within 10 steps for
-all but ~1 % of the seeds and no gain beyond 20 (tests/test_near_rpf.py); more
-means the seed has no solution of the exact arm in its basin."""
+the nominal seeds of every library RPF arm with twists off by 0.01 / 0.1 / 0.5 deg
+(and a 0.1 mm wrist offset): 99.9 / 98.9 / 96.3 % converge within 10 steps and no
+more converge after 30 (99.9 / 99.0 / 96.9 % at 30 and at 100); the rest have no
+solution of the exact arm in their basin (mostly seeds on the nominal arm's elbow
+boundary, which the theta3 nudges of `polish_rows` then retry)."""
 POLISH_STEP_RAD: float = 0.3
 """Largest joint change [rad] of one Newton step (a trust region): seeds next to a
 singularity would otherwise jump into another branch's basin."""
