@@ -29,8 +29,10 @@ NEAR_RPF_TWIST_TOL_RAD: float = float(np.deg2rad(0.5))
 
 Calibrated real arms have twists 0.01 to 0.1 deg off their nominal values, and a
 URDF printing pi/2 as 1.5708 is 4e-6 rad off; 0.5 deg covers them five times over,
-while the nominal branches stay inside Newton's basin of the exact chain's
-solutions (tests/test_near_rpf.py polishes all branches up to this tolerance)."""
+while the nominal branches mostly stay inside Newton's basin of the exact chain's
+solutions: of the nominal seeds of the library's arms 99 % converge with twists
+0.1 deg off and 97 % with 0.5 deg (`rpf.ik._polish.POLISH_MAX_ITER`); beyond, the
+seeds degrade and the numerical IK is the honest tool."""
 
 NEAR_RPF_OFFSET_TOL_M: float = 1e-3
 """Largest |a4|, |a5|, |d5| [m] of a near-RPF arm (1 mm).
