@@ -13,14 +13,13 @@ the viser layer only shows text and never holds a second implementation of a num
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-import rpf
 from rpf import transforms as tf
 from rpf.errors import NotRPFError
 from rpf.robot import Robot
+from rpf.studio.files import FilesMixin, library_name_of, open_robot
 from rpf.studio.path import PathMixin
 
 DEFAULT_ROBOT: str = "puma560"
@@ -91,7 +90,7 @@ def _number(text, what: str) -> float:
     return value
 
 
-class StudioState(PathMixin):
+class StudioState(FilesMixin, PathMixin):
     """Everything ``rpf studio`` shows, computed by the library.
 
     Parameters
@@ -117,7 +116,7 @@ class StudioState(PathMixin):
         self.numeric = None
         source = DEFAULT_ROBOT if robot is None else robot
         self._set_robot(open_robot(source))
-        self.library_name = _library_name(source)
+        self.library_name = library_name_of(source)
 
     # --- robot ----------------------------------------------------------------------
     def _set_robot(self, robot: Robot) -> None:
@@ -139,28 +138,9 @@ class StudioState(PathMixin):
             self.message = f"cannot open {source!s}: {exc}"
             return False
         self._set_robot(robot)
-        self.library_name = _library_name(source)
+        self.library_name = library_name_of(source)
         self.message = f"opened {robot.name}"
         return True
-
-    def open_upload(self, name: str, content: bytes) -> bool:
-        """Open a file sent by the browser (.toml, .urdf, .xacro); False + message.
-
-        The bytes are written to a temporary folder under their own file name, so
-        the loaders see a real path (xacro ``$(find ...)`` and relative meshes need
-        the package folders, which an upload does not carry).
-        """
-        import tempfile
-
-        suffix = Path(name).suffix.lower()
-        if suffix not in (".toml", ".urdf", ".xacro"):
-            self.message = (f"cannot open {name}: expected a .toml robot file, .urdf "
-                            "or .xacro")
-            return False
-        with tempfile.TemporaryDirectory(prefix="rpf_studio_") as tmp:
-            path = Path(tmp) / Path(name).name
-            path.write_bytes(content)
-            return self.open(str(path))
 
     @property
     def lower(self) -> np.ndarray:
@@ -419,56 +399,3 @@ class StudioState(PathMixin):
         theta1 = self.robot.theta(self.q_full)[0]
         k = int(np.argmin(np.abs(tf.wrap_to_pi(sw.thetas - theta1))))
         return [s[k] for s in sw.sheets]
-
-    # --- exports ----------------------------------------------------------------------
-    def exports(self) -> dict[str, tuple[str, callable]]:
-        """Available exports: label -> (file name, function returning the text).
-
-        MJCF and OPW YAML appear only when the library has them.
-        """
-        stem = "".join(c if c.isalnum() else "_" for c in self.robot.name).strip("_")
-        out = {"robot file (TOML)": (f"{stem}.toml", _dumps),
-               "URDF": (f"{stem}.urdf", rpf.to_urdf)}
-        to_mjcf = getattr(rpf, "to_mjcf", None)
-        if to_mjcf is not None:
-            out["MJCF"] = (f"{stem}.xml", to_mjcf)
-        to_yaml = getattr(rpf.opw, "to_yaml", None)
-        if to_yaml is not None and self.robot.is_rpf:
-            out["OPW YAML"] = (f"{stem}_opw.yaml", to_yaml)
-        return out
-
-    def export(self, label: str) -> tuple[str, str] | None:
-        """(file name, text) of one export, or None + message on error."""
-        try:
-            name, func = self.exports()[label]
-            return name, func(self.robot)
-        except (KeyError, ValueError) as exc:
-            self.message = f"export {label}: {exc}"
-            return None
-
-
-def _dumps(robot: Robot) -> str:
-    from rpf.formats.toml_write import dumps
-
-    return dumps(robot)
-
-
-def _library_name(source) -> str:
-    """``source`` when it names a library robot, else ""."""
-    return source if isinstance(source, str) and source in rpf.list_robots() else ""
-
-
-def open_robot(source) -> Robot:
-    """A `Robot` from a Robot, library name, robot file, URDF / xacro path or text."""
-    if isinstance(source, Robot):
-        return source
-    text = str(source)
-    suffix = Path(text).suffix.lower()
-    if suffix in (".urdf", ".xacro") or text.lstrip().startswith("<"):
-        from_urdf = getattr(rpf, "from_urdf", None)
-        if from_urdf is None:
-            raise ValueError("opening a URDF/xacro needs rpf.from_urdf, which this "
-                             "version of rpf does not have yet")
-        return from_urdf(text)
-    return rpf.load_robot(text)
-
