@@ -73,7 +73,9 @@ def kernels(name: str):
     try:
         mod = _import(name)
     except ImportError as exc:
-        warnings.warn(f"numba is not available ({exc}); rpf uses its numpy kernels",
+        what = ("numba is not available" if exc.name in ("numba", "llvmlite")
+                else f"{name} could not be imported")
+        warnings.warn(f"{what} ({exc}); rpf uses its numpy kernels",
                       JITFallbackWarning, stacklevel=3)
     except Exception as exc:  # noqa: BLE001 (any compile failure: fall back)
         warnings.warn(f"compiling {name} with numba failed ({type(exc).__name__}: "

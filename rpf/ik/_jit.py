@@ -49,6 +49,8 @@ REFS = TOOL_INV + 16  # theta1, theta2, theta4 references without a seed
 SIZE = REFS + 3
 
 _OPTS = {"cache": True, "nogil": True, "error_model": "numpy"}
+# numba-level inlining only for the one-line helpers: inlining the steps too runs
+# 7 % faster but doubles the cold compile time (4.6 s against 2.6 s of CPU)
 _INLINE = dict(_OPTS, inline="always")
 _HYPOT_MIN = 2.2250738585072014e-308  # smallest normal double
 _HYPOT_MAX = 8.98846567431158e307  # 2^1023: the scale 2^-e stays a normal double
@@ -102,7 +104,7 @@ def _frexp_scale(typingctx, x):
     return sig, codegen
 
 
-@nb.njit(**_INLINE)
+@nb.njit(**_OPTS)
 def _hypot(x, y):
     """``math.hypot(x, y)`` of CPython (its ``vector_norm``) for finite x, y.
 
@@ -155,7 +157,7 @@ def wrist_centre(C, n, a, p):
             p[2] - a6 * n[2] - k * a[2])
 
 
-@nb.njit(**_INLINE)
+@nb.njit(**_OPTS)
 def arm(C, px, py, pz, A, theta1_ref):
     """`rpf.ik._steps.arm` without ``edge`` (the kernel defers nothing)."""
     rxy2 = px * px + py * py
@@ -194,7 +196,7 @@ def in_frame3(C, c23, s23, h, cross, K1_wz):
             C[K23] * (s23 * h - K1_wz * c23))
 
 
-@nb.njit(**_INLINE)
+@nb.njit(**_OPTS)
 def branch(C, x, y, acos_c, sin_c, u, AE, a1, n1, theta2_ref, theta4_ref):
     """`rpf.ik._steps.branch` without ``near`` (the kernel defers nothing)."""
     th3 = C[GAMMA] - AE * acos_c
@@ -225,7 +227,7 @@ def branch(C, x, y, acos_c, sin_c, u, AE, a1, n1, theta2_ref, theta4_ref):
     return th2, th3, th4, th5, th6, sing, w_pos, check
 
 
-@nb.njit(**_INLINE)
+@nb.njit(**_OPTS)
 def _put(C, q, i, th1, th2, th3, th4, th5, th6):
     """Row i of q <- the joint values (in (-pi, pi]) of these D-H angles.
 
@@ -274,7 +276,7 @@ def _pose(C, T, refs, q, valid, sing):
     return check
 
 
-@nb.njit(**_INLINE)
+@nb.njit(**_OPTS)
 def _frame0(C, T, out):
     """out <- base^-1 @ T @ tool^-1 of the inverses in C (each a 4 x 4 product
     with its sums in index order; an identity base or tool is skipped)."""
@@ -296,7 +298,7 @@ def _frame0(C, T, out):
                              + t3 * C[m + 12])
 
 
-@nb.njit(**_INLINE)
+@nb.njit(**_OPTS)
 def _pose_ok(C, T) -> bool:
     """`_pose_rows` of `rpf.ik._closed`: T is clearly a pose that
     `rpf.transforms.repair_pose` keeps as it is (errors below half its
@@ -314,13 +316,13 @@ def _pose_ok(C, T) -> bool:
     return err <= C[POSE_TOL] and abs(p0) + abs(p1) + abs(p2) < np.inf
 
 
-_SIG_MANY = nb.void(nb.float64[::1], nb.float64[:, :, :], nb.float64[:, :],
-                    nb.float64[:, :, ::1], nb.boolean[:, ::1], nb.boolean[:, ::1],
-                    nb.int8[::1])
-_SIG_ONE = nb.int64(nb.float64[::1], nb.float64[:, :], nb.float64[:, ::1])
+# The two entry points compile on their first call (the front ends below always
+# pass C-contiguous float64 arrays, so each compiles once, then comes from the
+# cache): a first solve_batch compiles only solve_many, a first solve only adds
+# solve_one, each well under the 2 s of a whole module compiled at import.
 
 
-@nb.njit(_SIG_MANY, **_OPTS)
+@nb.njit(**_OPTS)
 def solve_many(C, T, refs, q, valid, sing, flags):
     """All eight branches of N poses T (N, 4, 4) of the robot's end frame.
 
@@ -338,7 +340,7 @@ def solve_many(C, T, refs, q, valid, sing, flags):
         flags[k] = (0 if _pose_ok(C, T[k]) else 2) + (1 if check else 0)
 
 
-@nb.njit(_SIG_ONE, **_OPTS)
+@nb.njit(**_OPTS)
 def solve_one(C, T, q):
     """One pose T (4, 4) into q (8, 6), references from C; returns -1 when T is
     not clearly a pose (nothing computed), else ``check + 2 valid_mask + 512
@@ -384,6 +386,8 @@ def one(P, T, refs):
     """
     if type(T) is not np.ndarray or T.dtype is not _FLOAT or T.shape != (4, 4):
         return None
+    if not (T.flags.c_contiguous and T.flags.writeable):
+        T = np.array(T)  # one compiled signature: C-ordered, writeable
     C = _consts(P)[1]
     if not (refs[0] is P.offset1 and refs[1] is P.offset2 and refs[2] is P.offset4):
         C = C.copy()
@@ -413,6 +417,8 @@ def batch(P, T, refs):
             or T.shape[1:] != (4, 4)):
         return None
     _, C, default = _consts(P)
+    if not (T.flags.c_contiguous and T.flags.writeable):
+        T = np.array(T)  # one compiled signature: C-ordered, writeable
     N = T.shape[0]
     if refs[0] is P.offset1 and refs[1] is P.offset2 and refs[2] is P.offset4:
         r = default
