@@ -387,10 +387,16 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
             "seven", a=[0, 0.4, 0.3, 0, 0, 0, 0], d=[0.3, 0, 0, 0.2, 0, 0.1, 0],
             alpha=np.deg2rad([90, 0, 0, 90, -90, 90, 0]), source="a 7-joint test arm")
         path = rpf.save(seven, tmp_path / "seven.toml")
-        for source, n_sliders in (("fanuc_m16ib_20", 6),
-                                  ("planar_redundant_proposed", 3), (str(path), 7)):
-            app.pick.value = source if not source.endswith(".toml") else app.pick.value
-            if source.endswith(".toml"):
+        urdf = tmp_path / "irb140.urdf"
+        urdf.write_text(rpf.to_urdf(rpf.load_robot("abb_irb140")), encoding="utf-8")
+        sources = [("fanuc_m16ib_20", 6), ("planar_redundant_proposed", 3),
+                   (str(path), 7)]
+        if hasattr(rpf, "from_urdf"):
+            sources.append((str(urdf), 6))
+        for source, n_sliders in sources:
+            is_file = source.endswith((".toml", ".urdf"))
+            app.pick.value = app.pick.value if is_file else source
+            if is_file:
                 app.file.value = source
                 app._open(app.file.value)
             assert app.state.robot.n_actuated == n_sliders, app.state.message
@@ -437,3 +443,19 @@ def test_open_uploaded_files():
     assert not s.open_upload("notes.txt", b"hello") and ".toml" in s.message
     assert not s.open_upload("broken.toml", b"name = [") and "broken.toml" in s.message
     assert s.robot is before
+
+
+def test_open_ros_industrial_xacro():
+    """A ROS-Industrial xacro (tests/data, with its licence) opens through from_urdf."""
+    if not hasattr(rpf, "from_urdf"):
+        pytest.skip("rpf.from_urdf is not in this version")
+    xacro = (ROOT / "tests/data/ros_industrial/xacro/fanuc_m10ia_support/urdf"
+             / "m10ia.xacro")
+    if not xacro.exists():
+        pytest.skip(f"{xacro} is not in this checkout")
+    s = StudioState(str(xacro))
+    ref = rpf.from_urdf(str(xacro))
+    q = _random_q(s.robot, np.random.default_rng(SEED))
+    np.testing.assert_allclose(s.robot.fk(q), ref.fk(q))
+    assert s.set_target(s.robot.fk(q)) and len(s.branches) == 8
+    assert s.rpf_summary()["kind"] == ref.kind

@@ -33,6 +33,9 @@ def register(subparsers) -> None:
                    help="address to listen on (default 127.0.0.1, this machine only)")
     p.add_argument("--port", type=_port, default=8080,
                    help="TCP port (default 8080; 0 picks a free one)")
+    p.add_argument("--package-path", metavar="DIR", action="append", default=[],
+                   help="folder holding ROS packages for $(find PKG) / package:// "
+                   "in a .xacro or .urdf (repeatable)")
     p.add_argument("-q", "--quiet", action="store_true", help="do not print the URL")
     p.set_defaults(func=_cmd_studio, serves=True)
 
@@ -41,10 +44,12 @@ def _cmd_studio(args) -> int:
     from rpf.studio.state import StudioState
 
     try:
-        StudioState(args.robot)  # a bad ROBOT fails here, before serving
+        # a bad ROBOT fails here, before serving
+        StudioState(args.robot, package_paths=args.package_path)
     except (FileNotFoundError, IsADirectoryError) as exc:
         raise UnknownRobotError(f"cannot open {args.robot!r}: {exc}") from None
     from rpf.studio.app import serve
 
-    serve(args.robot, args.host, args.port, quiet=args.quiet)
+    serve(args.robot, args.host, args.port, quiet=args.quiet,
+          package_paths=args.package_path)
     return 0

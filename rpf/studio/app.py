@@ -378,13 +378,13 @@ class Studio(PathTab):
 
 
 def serve(source=None, host: str = "127.0.0.1", port: int = 8080, *,
-          quiet: bool = False) -> None:
+          quiet: bool = False, package_paths=()) -> None:
     """Open ``source`` (robot name / file; default `DEFAULT_ROBOT`) and serve forever.
 
     Prints the URL, then blocks until interrupted (Ctrl-C).
     """
     t0 = time.perf_counter()
-    studio = Studio(StudioState(source), host, port)
+    studio = Studio(StudioState(source, package_paths=package_paths), host, port)
     if not quiet:
         print(f"rpf studio: {studio.state.robot.name} at {studio.url} "
               f"(ready in {time.perf_counter() - t0:.2f} s; Ctrl-C stops)", flush=True)

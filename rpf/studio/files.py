@@ -75,8 +75,12 @@ def library_name_of(source) -> str:
     return source if isinstance(source, str) and source in rpf.list_robots() else ""
 
 
-def open_robot(source) -> Robot:
-    """A `Robot` from a Robot, library name, robot file, URDF / xacro path or text."""
+def open_robot(source, package_paths=()) -> Robot:
+    """A `Robot` from a Robot, library name, robot file, URDF / xacro path or text.
+
+    ``package_paths`` (folders holding ROS packages) resolve ``$(find PKG)`` and
+    ``package://`` in a xacro or URDF, as in `rpf.from_urdf`.
+    """
     if isinstance(source, Robot):
         return source
     text = str(source)
@@ -86,6 +90,6 @@ def open_robot(source) -> Robot:
         if from_urdf is None:
             raise ValueError("opening a URDF/xacro needs rpf.from_urdf, which this "
                              "version of rpf does not have yet")
-        return from_urdf(text)
+        return from_urdf(text, package_paths=tuple(package_paths))
     return rpf.load_robot(text)
 

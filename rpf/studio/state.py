@@ -99,6 +99,8 @@ class StudioState(FilesMixin, PathMixin):
         A `Robot`, a library name, or a path to a robot file / URDF / xacro
         (default `DEFAULT_ROBOT`). A bad name raises here (before serving); later
         `open` calls report errors in `message` instead.
+    package_paths : sequence of str, optional
+        Folders holding the ROS packages a xacro or URDF refers to.
 
     Examples
     --------
@@ -109,13 +111,14 @@ class StudioState(FilesMixin, PathMixin):
     ['A=+1 E=+1 W=+1', 'A=+1 E=-1 W=+1']
     """
 
-    def __init__(self, robot: Robot | str | None = None):
+    def __init__(self, robot: Robot | str | None = None, *, package_paths=()):
         self.message = ""
         self.target: np.ndarray | None = None
         self.ik = None
         self.numeric = None
         source = DEFAULT_ROBOT if robot is None else robot
-        self._set_robot(open_robot(source))
+        self.package_paths = tuple(str(p) for p in package_paths)
+        self._set_robot(open_robot(source, self.package_paths))
         self.library_name = library_name_of(source)
 
     # --- robot ----------------------------------------------------------------------
@@ -133,7 +136,7 @@ class StudioState(FilesMixin, PathMixin):
     def open(self, source) -> bool:
         """Open a library robot, robot file, URDF or xacro; False + message on error."""
         try:
-            robot = open_robot(source)
+            robot = open_robot(source, self.package_paths)
         except (ValueError, OSError, ImportError) as exc:
             self.message = f"cannot open {source!s}: {exc}"
             return False
@@ -179,15 +182,23 @@ class StudioState(FilesMixin, PathMixin):
         return {"K": K, "kind": kind, "verdict": verdict, "reason": reason}
 
     def dh_rows(self) -> list[dict]:
-        """The D-H table in mm and degrees, one dict per joint (keys `DH_FIELDS`)."""
+        """The D-H table in mm and degrees, one dict per joint (keys `DH_FIELDS`).
+
+        Values are rounded to 1e-9 of their unit (no ``-0`` or ``89.99999999998``
+        from an imported URDF in the fields).
+        """
         r = self.robot
+
+        def clean(x) -> float:
+            return round(float(x), 9) + 0.0
+
         return [
-            {"a_mm": 1000 * r.a[i], "d_mm": 1000 * r.d[i],
-             "alpha_deg": float(np.rad2deg(r.alpha[i])),
-             "offset_deg": float(np.rad2deg(r.theta_offset[i])),
+            {"a_mm": clean(1000 * r.a[i]), "d_mm": clean(1000 * r.d[i]),
+             "alpha_deg": clean(np.rad2deg(r.alpha[i])),
+             "offset_deg": clean(np.rad2deg(r.theta_offset[i])),
              "sign": int(r.joint_sign[i]),
-             "lower_deg": float(np.rad2deg(r.lower[i])),
-             "upper_deg": float(np.rad2deg(r.upper[i]))}
+             "lower_deg": clean(np.rad2deg(r.lower[i])),
+             "upper_deg": clean(np.rad2deg(r.upper[i]))}
             for i in range(r.n)
         ]
 
