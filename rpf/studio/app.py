@@ -140,10 +140,11 @@ class Studio(PathTab):
         self.sliders, self.dh_fields = [], []
         with self.tab["Move"]:
             for j in range(st.robot.n_actuated):
+                lo, hi = float(np.rad2deg(st.lower[j])), float(np.rad2deg(st.upper[j]))
                 s = gui.add_slider(
-                    f"q{j + 1} [deg]", float(np.rad2deg(st.lower[j])),
-                    float(np.rad2deg(st.upper[j])), 0.1,
-                    float(np.round(np.rad2deg(st.q[j]), 1)), order=j - 100)
+                    f"q{j + 1} [deg]", lo, hi, 0.1,
+                    float(np.clip(np.round(np.rad2deg(st.q[j]), 1), lo, hi)),
+                    order=j - 100)
                 s.on_update(lambda _e: self._from_sliders())
                 self.sliders.append(s)
         self._robot_widgets += self.sliders
@@ -180,7 +181,7 @@ class Studio(PathTab):
         self.ws_mesh.value = self.ws_sec.value = False
         self._quiet = False
         self.scene.set_robot(st.robot)
-        self.scene.show_target(st.flange_pose(), visible=st.robot.is_rpf)
+        self.scene.show_target(st.flange_pose())
         self.scene.show_branches(st.robot, [], self._apply_branch)
         self._refresh()
 
