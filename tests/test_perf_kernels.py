@@ -270,17 +270,16 @@ def test_failed_compile_falls_back_with_warning(monkeypatch):
         raise RuntimeError("simulated numba lowering error")
 
     monkeypatch.setattr(_jit, "_import", broken)
-    monkeypatch.delitem(_jit._LOADED, "rpf.sim._jit", raising=False)
+    monkeypatch.setattr(_jit, "_LOADED", {})  # nothing loaded yet (restored after)
     with pytest.warns(_jit.JITFallbackWarning, match="simulated numba"):
         assert _jit.kernels("rpf.sim._jit") is None
-    monkeypatch.delitem(_jit._LOADED, "rpf.sim._jit")
+    assert _jit.kernels("rpf.sim._jit") is None  # remembered: no second warning
 
 
 def test_disabled_by_environment(monkeypatch):
     monkeypatch.setenv(_jit.DISABLE_ENV, "1")
-    monkeypatch.delitem(_jit._LOADED, "rpf.sim._jit", raising=False)
+    monkeypatch.setattr(_jit, "_LOADED", {})
     assert _jit.kernels("rpf.sim._jit") is None
-    monkeypatch.delitem(_jit._LOADED, "rpf.sim._jit")
 
 
 def test_read_only_install_caches_elsewhere(tmp_path):
