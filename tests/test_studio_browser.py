@@ -49,6 +49,10 @@ ARM_PIXEL_FRACTION = 0.002
 1 % in the default view; an empty scene has none)."""
 
 
+GHOST_PIXEL_FRACTION = 0.001
+"""The translucent ghost arms add at least this share of the view's pixels."""
+
+
 def _fmt(v) -> str:
     return ", ".join(f"{x:.1f}" for x in v)
 
@@ -144,6 +148,15 @@ def _orange(img: np.ndarray) -> float:
     return float(np.mean((r > 120) & (r - b > 70) & (g > 0.45 * r) & (g < 0.85 * r)))
 
 
+def _ghosts(img: np.ndarray) -> float:
+    """Share of pixels in the translucent ghost colours over the white background
+    (light red: out of limits, light green: valid); saturated gizmo colours excluded."""
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    pink = (r > 200) & (g > 120) & (r - g > 30) & (r - b > 30) & (abs(g - b) < 30)
+    mint = (g > 200) & (r > 150) & (g - r > 25) & (g - b > 15)
+    return float(np.mean(pink | mint))
+
+
 def _pose_text(page) -> str:
     return page.get_by_text(re.compile(r"^xyz \[mm\]:")).first.inner_text()
 
@@ -206,8 +219,12 @@ def test_target_shows_the_eight_labelled_branches(page, studio, shots):
         slider.value = float(v)  # a pose with all eight branches
     q = state.q.copy()
     _tab(page, "Inverse kinematics")
+    before = _ghosts(_view_pixels(page))
     page.get_by_role("button", name="Target at current pose").click()
     _wait(lambda: len(_branch_rows(page)) == 8, "the branch table")
+    _wait(lambda: _ghosts(_view_pixels(page)) > before + GHOST_PIXEL_FRACTION,
+          "the ghost arms in the 3-D view")
+    print(f"\nghost pixels: {before:.4%} -> {_ghosts(_view_pixels(page)):.4%}")
     T = robot.fk(q)
     ref = ik.solve(robot, T, q_seed=q)
     inside = set(ik.within_limits(robot, ref).branch.tolist())
