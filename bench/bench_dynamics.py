@@ -6,6 +6,7 @@ several repeats (``time.perf_counter``), all in one process.
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -98,6 +99,55 @@ def main() -> None:
     t0 = time.perf_counter()
     D.separate(robot, qs)
     print(f"separate, batch of {N}: {(time.perf_counter() - t0) / N * 1e6:.1f} us each")
+    batch_table(robot, rng)
+
+
+N_BATCH = 10_000
+REPEATS_BATCH = 7
+BATCH_TARGET = 1.2
+
+
+def batch_table(robot, rng) -> None:
+    """rpf's batch calls on (N, 6) arrays against Pinocchio's batch calls."""
+    from rpf.dynamics.motors import _armature_setup
+
+    model, data = rpf.model.build_model(robot)
+    arm_model = _armature_setup(robot)[0].model  # forward_dynamics' model (A^)
+    pool, arm_pool = pin.ModelPool(model, 1), pin.ModelPool(arm_model, 1)
+    Q, V, A = rng.uniform(-1, 1, (3, N_BATCH, 6))
+    zero = np.zeros((6, N_BATCH), order="F")
+    tau = np.empty((6, N_BATCH), order="F")
+    M = np.empty((N_BATCH, 6, 6))
+
+    def crba_loop():
+        for k in range(N_BATCH):
+            M[k] = pin.crba(model, data, Q[k])
+
+    cases = [
+        ("inverse_dynamics / rneaInParallel",
+         lambda: D.inverse_dynamics(robot, Q, V, A),
+         lambda: pin.rneaInParallel(1, pool, Q.T, V.T, A.T, tau)),
+        ("gravity_torque / rneaInParallel(q, 0, 0)",
+         lambda: D.gravity_torque(robot, Q),
+         lambda: pin.rneaInParallel(1, pool, Q.T, zero, zero, tau)),
+        ("forward_dynamics / abaInParallel (armature model)",
+         lambda: D.forward_dynamics(robot, Q, V, A),
+         lambda: pin.abaInParallel(1, arm_pool, Q.T, V.T, A.T, tau)),
+        ("mass_matrix / crba loop (no crbaInParallel)",
+         lambda: D.mass_matrix(robot, Q), crba_loop),
+    ]
+    load = os.getloadavg()
+    print(f"\nBatch calls on (N, 6) arrays, N = {N_BATCH}, per state [us] (best of "
+          f"{REPEATS_BATCH}; Pinocchio's *InParallel on 1 thread, output preallocated; "
+          f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f})")
+    print(f"{'rpf / reference':52s} {'rpf':>8s} {'reference':>10s} {'ratio':>6s} "
+          f"{'target':>7s}")
+    for what, ours, theirs in cases:
+        a = best_per_call(ours, 1, REPEATS_BATCH) / N_BATCH * 1e6
+        b = best_per_call(theirs, 1, REPEATS_BATCH) / N_BATCH * 1e6
+        flag = "ok" if a / b <= BATCH_TARGET else "MISSED"
+        print(f"{what:52s} {a:8.3f} {b:10.3f} {a / b:6.2f} {BATCH_TARGET:6.1f}x "
+              f"{flag}")
 
 
 if __name__ == "__main__":

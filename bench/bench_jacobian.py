@@ -60,6 +60,9 @@ def main() -> None:
     print(f"{'method':48s} {'time [us]':>10s} {'/ Pinocchio':>12s}")
     for name, t in rows:
         print(f"{name:48s} {t * 1e6:10.2f} {t / t_pin:12.1f}")
+    ratio = rows[1][1] / t_pin
+    print(f"rpf.jacobian.jacobian / raw Pinocchio = {ratio:.2f} (target <= 2.0: "
+          f"{'ok' if ratio <= 2.0 else 'MISSED'})")
     print(check)
     err = np.abs(jac.rpfjm(robot, Q) - jac.jacobian(robot, Q, frame="local",
                                                      link="flange")).max()

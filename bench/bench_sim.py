@@ -102,7 +102,34 @@ def rigid_rows():
     return rows
 
 
+RTF_TARGET = 100.0
+"""Issue 14: the 10 s closed loop >= 100x faster than real time (default solver)."""
+
+
+def default_solver_line() -> str:
+    """Real-time factor of ``simulate(puma560)`` with its defaults (designs and
+    path given, so that only the simulation is timed), best of REPEATS."""
+    robot = rpf.load_robot("puma560")
+    traj = spline_trajectory(path_from_poses(robot).q)
+    designs = controllers_for(robot, "designed", traj.points)
+    simulate(robot, designs=designs, trajectory=traj)  # kernels loaded
+    best_integ, best_total = np.inf, np.inf
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        res = simulate(robot, designs=designs, trajectory=traj)
+        best_total = min(best_total, time.perf_counter() - t0)
+        best_integ = min(best_integ, res.wall_time)
+    sim_s = float(res.t[-1] - res.t[0])
+    rtf, rtf_total = sim_s / best_integ, sim_s / best_total
+    flag = "ok" if rtf >= RTF_TARGET else "MISSED"
+    return (f"default solver ({res.method}, designed PI, {res.nfev} right-hand "
+            f"sides): {rtf:.0f}x real time in the integrator (SimResult."
+            f"real_time_factor), {rtf_total:.0f}x including the result "
+            f"post-processing; target >= {RTF_TARGET:.0f}x: {flag}")
+
+
 def main() -> None:
+    print(default_solver_line() + "\n")
     rows = closed_loop_rows() + rigid_rows()
     ref = rows[0][3]
     print(f"{'case':42s} {'method':6s} {'sim s':>6s} {'integ. s':>9s} {'total s':>8s} "
