@@ -20,6 +20,33 @@ HERE = Path(__file__).resolve().parent
 SCRIPTS = sorted(p for p in HERE.glob("bench_*.py"))
 
 
+JIT_CHOICE = """## Why numba (issue 14)
+
+The hot loops (forward kinematics, the closed-form IK, the simulator's right-hand
+side) are compiled with numba (`rpf/_jit/fk_kernels.py`, `rpf/ik/_jit.py`,
+`rpf/sim/_jit.py`) rather than written as a C++ extension through nanobind or
+pybind11:
+
+- it installs as a PyPI wheel with LLVM inside, so the README's set-up command needs
+  no compiler and no build step on any platform numba supports;
+- the kernels stay Python source next to the numpy code they mirror, step by step
+  (the IK kernel follows `rpf/ik/_steps.py` one function per step and reproduces the
+  float kernel of `solve` bit for bit; the tests compare them);
+- `cache=True` keeps the compiled code on disk (next to the sources, else numba's user
+  cache, else a temporary folder for a read-only install), so only the first process
+  compiles; `import rpf` does not import numba (the kernels load on first use), and
+  where numba is missing or a kernel fails to compile, rpf warns once
+  (`JITFallbackWarning`) and runs the numpy code; `RPF_NO_JIT=1` turns the kernels off.
+
+The IK is where the C++ peer stays ahead (`bench_ik_cpp.py`): opw_kinematics shares
+trigonometry between the eight branches (12 sin/cos per pose), while rpf's kernel keeps
+the equations of `rpf/ik/_steps.py` (28 sin/cos and CPython's correctly rounded
+`hypot`) so that its rows equal those of the float kernel to the last bit. Closing that
+gap means changing the equations, which a C++ kernel would need just the same. The
+tables below give the measured ratios, the cold compile and the warm start-up times.
+"""
+
+
 def _load() -> str:
     try:
         return " / ".join(f"{x:.2f}" for x in os.getloadavg())
@@ -40,6 +67,7 @@ def main() -> int:
         f"- date: {now}\n- machine: {platform.machine()}, {os.cpu_count()} cores, "
         f"Python {platform.python_version()}\n"
     )
+    print(JIT_CHOICE)
     status = 0
     for script in SCRIPTS:
         print(f"## `{script.name}`\n\nload average before: {_load()}\n\n```")
