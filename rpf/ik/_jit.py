@@ -227,16 +227,24 @@ def branch(C, x, y, acos_c, sin_c, u, AE, a1, n1, theta2_ref, theta4_ref):
     return th2, th3, th4, th5, th6, sing, w_pos, check
 
 
-@nb.njit(**_OPTS)
-def _put(C, q, i, th1, th2, th3, th4, th5, th6):
-    """Row i of q <- the joint values (in (-pi, pi]) of these D-H angles.
+@nb.njit(**_INLINE)
+def _q(C, j, theta):
+    """Joint j's value in (-pi, pi] of D-H angle theta (``_q_from_theta``)."""
+    v = (theta - C[OFFSET + j]) * C[SIGN + j]
+    return v + C[TWO_PI] * math.floor((C[PI] - v) * C[INV_TWO_PI])
 
-    ``_q_from_theta`` of `rpf.ik._closed`, one row.
-    """
-    t = (th1, th2, th3, th4, th5, th6)
-    for j in range(6):
-        v = (t[j] - C[OFFSET + j]) * C[SIGN + j]
-        q[i, j] = v + C[TWO_PI] * math.floor((C[PI] - v) * C[INV_TWO_PI])
+
+@nb.njit(**_OPTS)
+def _put(C, q, j, k, q1, th2, th3, th4, th5, th6):
+    """Rows j and k of q <- a solution and its flip twin (theta4 + pi, -theta5,
+    theta6 + pi, `_steps.twin`), which shares q1 (given), q2 and q3."""
+    q2, q3 = _q(C, 1, th2), _q(C, 2, th3)
+    q[j, 0] = q[k, 0] = q1
+    q[j, 1] = q[k, 1] = q2
+    q[j, 2] = q[k, 2] = q3
+    q[j, 3], q[k, 3] = _q(C, 3, th4), _q(C, 3, th4 + C[PI])
+    q[j, 4], q[k, 4] = _q(C, 4, th5), _q(C, 4, -th5)
+    q[j, 5], q[k, 5] = _q(C, 5, th6), _q(C, 5, th6 + C[PI])
 
 
 @nb.njit(**_OPTS)
@@ -250,15 +258,17 @@ def _pose(C, T, refs, q, valid, sing):
     px, py, pz = wrist_centre(C, n, a, (T[0, 3], T[1, 3], T[2, 3]))
     for i in range(8):
         valid[i] = sing[i] = False
-        for j in range(6):
-            q[i, j] = np.nan
     check = False
     for row in (0, 2):
         A = 1.0 if row == 0 else -1.0
         th1, c1, s1, x, y, acos_c, sin_c, u, reach, r = arm(
             C, px, py, pz, A, refs[0])
         if not reach:
+            for i in (row, row + 1, row + 4, row + 5):
+                for j in range(6):
+                    q[i, j] = np.nan
             continue
+        q1 = _q(C, 0, th1)
         check = check or r < C[CHECK_M]
         a_1 = in_frame1(C, c1, s1, a[0], a[1], a[2])
         n_1 = in_frame1(C, c1, s1, n[0], n[1], n[2])
@@ -268,9 +278,7 @@ def _pose(C, T, refs, q, valid, sing):
                 C, x, y, acos_c, sin_c, u, AE, a_1, n_1, refs[1], refs[2])
             check = check or chk
             j, k = (i, i + 4) if w_pos else (i + 4, i)
-            _put(C, q, j, th1, th2, th3, th4, th5, th6)
-            # the flip twin (theta4 + pi, -theta5, theta6 + pi), `_steps.twin`
-            _put(C, q, k, th1, th2, th3, th4 + C[PI], -th5, th6 + C[PI])
+            _put(C, q, j, k, q1, th2, th3, th4, th5, th6)
             valid[i] = valid[i + 4] = True
             sing[i] = sing[i + 4] = sg
     return check
