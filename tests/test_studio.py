@@ -424,6 +424,13 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
         app._target_from_gizmo()
         np.testing.assert_allclose(app.state.target, T, atol=1e-9)
         assert app.ik_md.content.count("| A=") == 8
+        # an unexpected exception in a callback is shown, not raised
+        def boom():
+            raise RuntimeError("solver exploded")
+
+        app.state.solve_path = boom
+        app._path(app.state.solve_path)
+        assert "error: RuntimeError: solver exploded" in app.status.content
     finally:
         app.stop()
 

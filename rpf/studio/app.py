@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 import rpf
-from rpf.studio.app_path import PathTab
+from rpf.studio.app_path import PathTab, guarded
 from rpf.studio.scene import Scene
 from rpf.studio.state import ALPHA_CHOICES_DEG, StudioState
 
@@ -221,6 +221,7 @@ class Studio(PathTab):
         self._show_status()
 
     # --- callbacks --------------------------------------------------------------------
+    @guarded
     def _open(self, source) -> None:
         self.stop_play()
         with self.lock:
@@ -232,6 +233,7 @@ class Studio(PathTab):
                     self._quiet = False
             self._show_status()
 
+    @guarded
     def _upload(self) -> None:
         f = self.upload.value
         with self.lock:
@@ -239,6 +241,7 @@ class Studio(PathTab):
                 self._build_robot()
             self._show_status()
 
+    @guarded
     def _edit(self, row, key, handle) -> None:
         if self._quiet:
             return
@@ -250,6 +253,7 @@ class Studio(PathTab):
                                        f"{self._define_text}")
             self._show_status()
 
+    @guarded
     def _from_sliders(self) -> None:
         if self._quiet:
             return
@@ -266,6 +270,7 @@ class Studio(PathTab):
         finally:
             self._quiet = False
 
+    @guarded
     def _target(self, T) -> None:
         with self.lock:
             self.state.set_target(T)
@@ -323,6 +328,7 @@ class Studio(PathTab):
             btn.disabled = b.status != "valid"
         self.ik_md.content = "\n".join(lines)
 
+    @guarded
     def _apply_branch(self, i: int) -> None:
         with self.lock:
             if self.state.apply_branch(i):
@@ -330,6 +336,7 @@ class Studio(PathTab):
                 self._refresh()
             self._show_status()
 
+    @guarded
     def _apply_numeric(self) -> None:
         with self.lock:
             if self.state.apply_numeric():
@@ -337,6 +344,7 @@ class Studio(PathTab):
                 self._refresh()
             self._show_status()
 
+    @guarded
     def _workspace(self) -> None:
         if self._quiet:
             return
@@ -356,6 +364,7 @@ class Studio(PathTab):
                 st.message = f"workspace: {exc}"
             self._show_status()
 
+    @guarded
     def _export(self, client, label) -> None:
         with self.lock:
             out = self.state.export(label)
@@ -365,6 +374,7 @@ class Studio(PathTab):
                 self.state.message = f"exported {out[0]}"
             self._show_status()
 
+    @guarded
     def _save(self) -> None:
         with self.lock:
             path = self.save_path.value.strip()

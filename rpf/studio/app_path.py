@@ -7,6 +7,7 @@ closed-loop simulation and plot tracking error and motor voltage (uPlot charts).
 
 from __future__ import annotations
 
+import functools
 import threading
 import time
 
@@ -17,6 +18,25 @@ from rpf.studio.path import PLAY_RATE_HZ
 
 def _fmt_vec(v, digits: int = 1) -> str:
     return ", ".join(f"{x:.{digits}f}" for x in v)
+
+
+def guarded(method):
+    """Report any exception of a GUI callback in the status line instead of raising.
+
+    Expected user errors are already messages of `StudioState`; this is the net for
+    the rest, so that the page says what happened and the server keeps serving.
+    """
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kw):
+        try:
+            return method(self, *args, **kw)
+        except Exception as exc:  # noqa: BLE001 - shown to the user, not swallowed
+            self.state.message = f"error: {type(exc).__name__}: {exc}"
+            self._show_status()
+            return None
+
+    return wrapper
 
 
 class PathTab:
@@ -45,6 +65,7 @@ class PathTab:
             self.sim_md = gui.add_markdown("")
             self.plots: list = []
 
+    @guarded
     def _path(self, func, *args) -> None:
         self._act(func, *args)
         with self.lock:
@@ -79,6 +100,7 @@ class PathTab:
             lines.append(f"| {k + 1} | {_fmt_vec(xyz)} | {_fmt_vec(rpy)} | {ik} |")
         self.path_md.content = "\n".join(lines)
 
+    @guarded
     def _play(self) -> None:
         with self.lock:
             try:
@@ -91,7 +113,8 @@ class PathTab:
         self.stop_play()
         stop = self._play_stop = threading.Event()
 
-        def run():
+        @guarded
+        def run(self):
             for q in frames:
                 if stop.is_set():
                     return
@@ -103,7 +126,7 @@ class PathTab:
                 self._set_sliders()
                 self._refresh()
 
-        self.play_thread = threading.Thread(target=run, daemon=True)
+        self.play_thread = threading.Thread(target=run, args=(self,), daemon=True)
         self.play_thread.start()
 
     def stop_play(self) -> None:
@@ -113,6 +136,7 @@ class PathTab:
             self._play_stop.set()
             t.join(timeout=10)
 
+    @guarded
     def _simulate(self) -> None:
         from viser import uplot
 
