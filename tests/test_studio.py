@@ -424,6 +424,15 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
         app._target_from_gizmo()
         np.testing.assert_allclose(app.state.target, T, atol=1e-9)
         assert app.ik_md.content.count("| A=") == 8
+        # save the (edited) robot as a robot file on the server
+        app.save_path.value = str(tmp_path / "saved.toml")
+        app._save()
+        assert "saved" in app.status.content
+        np.testing.assert_allclose(rpf.load_robot(tmp_path / "saved.toml").d,
+                                   app.state.robot.d, atol=1e-12)
+        app.save_path.value = ""
+        app._save()
+        assert "enter a file path" in app.status.content
         # an unexpected exception in a callback is shown, not raised
         def boom():
             raise RuntimeError("solver exploded")

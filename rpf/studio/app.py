@@ -18,16 +18,22 @@ import time
 import numpy as np
 
 import rpf
+from rpf.studio.app_files import FilesTab
 from rpf.studio.app_path import PathTab, guarded
 from rpf.studio.scene import Scene
-from rpf.studio.state import ALPHA_CHOICES_DEG, StudioState
+from rpf.studio.state import (
+    ALPHA_CHOICES_DEG,
+    ENVELOPE_DELTA_M,
+    ENVELOPE_STEP_DEG,
+    StudioState,
+)
 
 
 def _fmt_vec(v, digits: int = 1) -> str:
     return ", ".join(f"{x:.{digits}f}" for x in v)
 
 
-class Studio(PathTab):
+class Studio(FilesTab, PathTab):
     """A running studio server.
 
     Parameters
@@ -234,14 +240,6 @@ class Studio(PathTab):
             self._show_status()
 
     @guarded
-    def _upload(self) -> None:
-        f = self.upload.value
-        with self.lock:
-            if self.state.open_upload(f.name, f.content):
-                self._build_robot()
-            self._show_status()
-
-    @guarded
     def _edit(self, row, key, handle) -> None:
         if self._quiet:
             return
@@ -353,38 +351,17 @@ class Studio(PathTab):
             try:
                 if self.ws_mesh.value or self.ws_sec.value:
                     sw = st.workspace()
-                    self.ws_md.content = (f"1-2-3 envelope of the wrist centre: volume "
-                                          f"{sw.volume:.3f} m^3, 2-3 area "
-                                          f"{sw.envelope.area:.3f} m^2")
+                    self.ws_md.content = (
+                        "1-2-3 envelope of the wrist centre (sampled for display: "
+                        f"{ENVELOPE_STEP_DEG:g} deg, {1000 * ENVELOPE_DELTA_M:g} mm): "
+                        f"volume {sw.volume:.3f} m^3, 2-3 area "
+                        f"{sw.envelope.area:.3f} m^2")
                     self.scene.show_envelope(sw, self.ws_mesh.value)
                     self.scene.show_section(st.section_23(), self.ws_sec.value)
                 else:
                     self.scene.hide_workspace()
             except ValueError as exc:
                 st.message = f"workspace: {exc}"
-            self._show_status()
-
-    @guarded
-    def _export(self, client, label) -> None:
-        with self.lock:
-            out = self.state.export(label)
-            if out is not None and client is not None:
-                client.send_file_download(out[0], out[1].encode(),
-                                          save_immediately=True)
-                self.state.message = f"exported {out[0]}"
-            self._show_status()
-
-    @guarded
-    def _save(self) -> None:
-        with self.lock:
-            path = self.save_path.value.strip()
-            try:
-                if not path:
-                    raise ValueError("enter a file path (.toml) first")
-                saved = rpf.save(self.state.robot, path)
-                self.state.message = f"saved {saved}"
-            except (ValueError, OSError) as exc:
-                self.state.message = f"error: cannot save: {exc}"
             self._show_status()
 
 

@@ -1,0 +1,45 @@
+"""Upload, save and export callbacks of the ``rpf studio`` web app, layer 5.
+
+A mixin of `rpf.studio.app.Studio`; the formats themselves are the library's (see
+`rpf.studio.files`).
+"""
+
+from __future__ import annotations
+
+import rpf
+from rpf.studio.app_path import guarded
+
+
+class FilesTab:
+    """File callbacks (uses the Studio's state, lock, upload and save widgets)."""
+
+    @guarded
+    def _upload(self) -> None:
+        f = self.upload.value
+        with self.lock:
+            if self.state.open_upload(f.name, f.content):
+                self._build_robot()
+            self._show_status()
+
+    @guarded
+    def _export(self, client, label) -> None:
+        with self.lock:
+            out = self.state.export(label)
+            if out is not None and client is not None:
+                client.send_file_download(out[0], out[1].encode(),
+                                          save_immediately=True)
+                self.state.message = f"exported {out[0]}"
+            self._show_status()
+
+    @guarded
+    def _save(self) -> None:
+        with self.lock:
+            path = self.save_path.value.strip()
+            try:
+                if not path:
+                    raise ValueError("enter a file path (.toml) first")
+                saved = rpf.save(self.state.robot, path)
+                self.state.message = f"saved {saved}"
+            except (ValueError, OSError) as exc:
+                self.state.message = f"error: cannot save: {exc}"
+            self._show_status()
