@@ -374,8 +374,10 @@ def serve(source=None, host: str = "127.0.0.1", port: int = 8080, *,
     t0 = time.perf_counter()
     studio = Studio(StudioState(source, package_paths=package_paths), host, port)
     if not quiet:
-        print(f"rpf studio: {studio.state.robot.name} at {studio.url} "
-              f"(ready in {time.perf_counter() - t0:.2f} s; Ctrl-C stops)", flush=True)
+        busy = port and studio.server.get_port() != port
+        note = f"port {port} is in use; " if busy else ""
+        print(f"rpf studio: {studio.state.robot.name} at {studio.url} ({note}"
+              f"ready in {time.perf_counter() - t0:.2f} s; Ctrl-C stops)", flush=True)
     try:
         while True:
             time.sleep(3600)
