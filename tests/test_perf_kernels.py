@@ -282,6 +282,15 @@ def test_disabled_by_environment(monkeypatch):
     assert _jit.kernels("rpf.sim._jit") is None
 
 
+def test_numba_loads_on_first_use_only():
+    code = ("import sys, rpf, rpf.ik, rpf.sim, rpf.dynamics; "
+            "r = rpf.load_robot('puma560'); before = 'numba' in sys.modules; "
+            "r.fk([0.0] * 6); print(before, 'numba' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.split() == ["False", "True"]
+
+
 def test_read_only_install_caches_elsewhere(tmp_path):
     """A read-only package and a read-only home: the kernels still load (numba's
     cache goes to a temporary folder), with no warning."""
