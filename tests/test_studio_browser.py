@@ -172,7 +172,8 @@ def test_page_loads(page, studio, shots):
 
 
 def test_3d_view_is_not_blank(page, studio):
-    time.sleep(1.0)  # let SwiftShader finish the first frames
+    # SwiftShader may still be drawing the first frames on a loaded machine
+    _wait(lambda: _orange(_view_pixels(page)) > ARM_PIXEL_FRACTION, "the arm drawn")
     img = _view_pixels(page)
     assert img.std() > 5.0, "the 3-D view is uniform"
     shown = _orange(img)
