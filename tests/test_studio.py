@@ -20,7 +20,14 @@ from rpf.studio import StudioState, branch_label
 from rpf.studio.state import DEFAULT_ROBOT, open_robot
 
 ROOT = Path(__file__).resolve().parent.parent
-SEED = 20261215
+
+ATOL_POSE = 1e-9
+"""Closed-form IK and `follow_path` reproduce a pose to about 1e-12 (m, rotation
+entries); 1e-9 leaves room for the 2 pi copies and the near-RPF polish."""
+ATOL_EXACT = 1e-12
+"""Values that only pass through unit conversion and float formatting."""
+ATOL_NUMERIC_POSE = 1e-6
+"""`rpf.ik.solve_numeric` stops at its own tolerance (well below 1e-6 m, rad)."""
 
 
 def _random_q(robot, rng):
@@ -60,7 +67,7 @@ def test_open_robot_file_path(tmp_path):
     np.testing.assert_array_equal(s.robot.d, rpf.load_robot("kuka_kr16_2").d)
 
 
-def test_open_urdf_goes_through_from_urdf(tmp_path):
+def test_open_urdf_goes_through_from_urdf(tmp_path, rng):
     path = tmp_path / "puma.urdf"
     path.write_text(rpf.to_urdf(rpf.load_robot("puma560")), encoding="utf-8")
     s = StudioState()
@@ -70,7 +77,7 @@ def test_open_urdf_goes_through_from_urdf(tmp_path):
         assert "rpf.from_urdf" in s.message
     else:
         assert s.open(str(path)), s.message
-        q = _random_q(s.robot, np.random.default_rng(SEED))
+        q = _random_q(s.robot, rng)
         np.testing.assert_allclose(s.robot.fk(q), from_urdf(str(path)).fk(q))
 
 
@@ -137,7 +144,7 @@ def test_dh_edit_that_breaks_the_wrist_is_reported_not_raised():
     ref = ik.solve_numeric(s.robot, T, s.q)
     np.testing.assert_array_equal(s.numeric.q, ref.q)
     assert s.numeric.converged and s.apply_numeric()
-    np.testing.assert_allclose(s.flange_pose(), T, atol=1e-6)
+    np.testing.assert_allclose(s.flange_pose(), T, atol=ATOL_NUMERIC_POSE)
 
 
 # --- move -----------------------------------------------------------------------------
@@ -151,7 +158,7 @@ def test_move_readout_and_singularity_measures_come_from_the_library():
     T = s.robot.fk(q)
     np.testing.assert_allclose(xyz, 1000 * T[:3, 3])
     np.testing.assert_allclose(rpf.transforms.matrix_from_rpy(np.deg2rad(rpy)),
-                               T[:3, :3], atol=1e-12)
+                               T[:3, :3], atol=ATOL_EXACT)
     rep = singularity.analyze(s.robot, q)
     sg = s.singularity()
     assert (sg["c_b_m"], sg["c_i_m"], sg["sigma_min"]) == (rep.c_b, rep.c_i,
@@ -172,8 +179,7 @@ def test_sliders_are_clipped_to_the_limits():
 # --- inverse kinematics ---------------------------------------------------------------
 @pytest.mark.parametrize("name", ["puma560", "fanuc_lrmate200ic", "kuka_kr6_r900_2",
                                   "abb_irb1400"])
-def test_target_gives_the_eight_branches_of_ik_solve(name):
-    rng = np.random.default_rng(SEED)
+def test_target_gives_the_eight_branches_of_ik_solve(name, rng):
     s = StudioState(name)
     statuses = set()
     for _ in range(10):
@@ -193,7 +199,7 @@ def test_target_gives_the_eight_branches_of_ik_solve(name):
             assert b.status == want
             statuses.add(b.status)
             if b.status == "valid":
-                np.testing.assert_allclose(s.robot.fk(b.q_limits), T, atol=1e-9)
+                np.testing.assert_allclose(s.robot.fk(b.q_limits), T, atol=ATOL_POSE)
     assert {"valid", "out of limits"} <= statuses
 
 
@@ -210,7 +216,7 @@ def test_unreachable_target_and_clicking_branches():
     bad = [b for b in s.branches if b.status == "out of limits"]
     assert valid and bad
     assert s.apply_branch(valid[-1].index)
-    np.testing.assert_allclose(s.flange_pose(), T, atol=1e-9)
+    np.testing.assert_allclose(s.flange_pose(), T, atol=ATOL_POSE)
     assert ik.configuration(s.robot, s.q) == valid[-1].config
     q = s.q.copy()
     assert not s.apply_branch(bad[0].index) and "out of limits" in s.message
@@ -240,13 +246,13 @@ def test_path_solve_is_follow_path_with_branch_continuity():
     _same_nan(s.path_solution.q, ref.q)
     assert s.path_solution.valid.all() and not s.path_solution.jump.any()
     np.testing.assert_allclose(s.robot.fk(s.path_solution.q), np.stack(s.path_points),
-                               atol=1e-9)
+                               atol=ATOL_POSE)
     # recorded from one branch, followed on that branch
     assert len({tuple(c) for c in s.path_solution.config}) == 1
     frames = s.play_frames()
     assert frames.shape[1] == 6 and len(frames) > 4 * len(PATH_DEG)
-    np.testing.assert_allclose(frames[0], s.path_solution.q[0], atol=1e-12)
-    np.testing.assert_allclose(frames[-1], s.path_solution.q[-1], atol=1e-12)
+    np.testing.assert_allclose(frames[0], s.path_solution.q[0], atol=ATOL_EXACT)
+    np.testing.assert_allclose(frames[-1], s.path_solution.q[-1], atol=ATOL_EXACT)
 
 
 def test_path_edit_delete_and_errors():
@@ -278,7 +284,7 @@ def test_path_simulation_for_a_robot_with_motors():
     assert s.simulate_path(), s.message
     r = s.sim_result
     ref = sim.simulate(s.robot, trajectory=s.trajectory())
-    np.testing.assert_allclose(r.error, ref.error, rtol=1e-6, atol=1e-9)
+    np.testing.assert_array_equal(r.error, ref.error)  # the same call: deterministic
     assert f"{np.rad2deg(r.peak_error.max()):.3g} deg" in s.message
     s2 = StudioState("abb_irb140")
     assert not s2.can_simulate
@@ -301,9 +307,9 @@ def test_workspace_section_is_the_envelope_at_joint_1():
     for lp, poly in zip(loops, sw.envelope.polylines, strict=True):
         # the arm plane at that theta1, at the envelope's lateral offset
         np.testing.assert_allclose((lp - s.robot.base[:3, 3]) @ normal,
-                                   sw.envelope.lateral, atol=1e-12)
+                                   sw.envelope.lateral, atol=ATOL_EXACT)
         np.testing.assert_allclose(lp[:, 2] - s.robot.base[2, 3], poly[:-1, 1],
-                                   atol=1e-12)
+                                   atol=ATOL_EXACT)
 
 
 def test_exports_round_trip(tmp_path):
@@ -314,8 +320,8 @@ def test_exports_round_trip(tmp_path):
     name, text = s.export("robot file (TOML)")
     (tmp_path / name).write_text(text, encoding="utf-8")
     back = rpf.load_robot(tmp_path / name)
-    np.testing.assert_allclose(back.a, s.robot.a, atol=1e-12)
-    np.testing.assert_allclose(back.d, s.robot.d, atol=1e-12)
+    np.testing.assert_allclose(back.a, s.robot.a, atol=ATOL_EXACT)
+    np.testing.assert_allclose(back.d, s.robot.d, atol=ATOL_EXACT)
     name, text = s.export("URDF")
     assert name.endswith(".urdf") and text == rpf.to_urdf(s.robot)
     assert s.export("nothing") is None and "nothing" in s.message
@@ -422,14 +428,14 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
         T = app.state.robot.fk(np.deg2rad([10, -60, 100, 20, 30, 40]))
         app.scene.show_target(T)
         app._target_from_gizmo()
-        np.testing.assert_allclose(app.state.target, T, atol=1e-9)
+        np.testing.assert_allclose(app.state.target, T, atol=ATOL_POSE)
         assert app.ik_md.content.count("| A=") == 8
         # save the (edited) robot as a robot file on the server
         app.save_path.value = str(tmp_path / "saved.toml")
         app._save()
         assert "saved" in app.status.content
         np.testing.assert_allclose(rpf.load_robot(tmp_path / "saved.toml").d,
-                                   app.state.robot.d, atol=1e-12)
+                                   app.state.robot.d, atol=ATOL_EXACT)
         app.save_path.value = ""
         app._save()
         assert "enter a file path" in app.status.content
@@ -444,7 +450,7 @@ def test_app_switches_between_kinds_of_robots(tmp_path):
         app.stop()
 
 
-def test_open_uploaded_files():
+def test_open_uploaded_files(rng):
     s = StudioState()
     text = rpf.formats.toml_write.dumps(rpf.load_robot("staubli_tx90")).encode()
     assert s.open_upload("tx90.toml", text), s.message
@@ -452,7 +458,7 @@ def test_open_uploaded_files():
     urdf = rpf.to_urdf(rpf.load_robot("abb_irb140")).encode()
     if hasattr(rpf, "from_urdf"):
         assert s.open_upload("irb140.urdf", urdf), s.message
-        q = _random_q(s.robot, np.random.default_rng(SEED))
+        q = _random_q(s.robot, rng)
         np.testing.assert_allclose(s.robot.fk(q)[:3, 3],
                                    rpf.from_urdf(urdf.decode()).fk(q)[:3, 3])
     before = s.robot
@@ -461,7 +467,7 @@ def test_open_uploaded_files():
     assert s.robot is before
 
 
-def test_open_ros_industrial_xacro():
+def test_open_ros_industrial_xacro(rng):
     """A ROS-Industrial xacro (tests/data, with its licence) opens through from_urdf."""
     if not hasattr(rpf, "from_urdf"):
         pytest.skip("rpf.from_urdf is not in this version")
@@ -471,7 +477,7 @@ def test_open_ros_industrial_xacro():
         pytest.skip(f"{xacro} is not in this checkout")
     s = StudioState(str(xacro))
     ref = rpf.from_urdf(str(xacro))
-    q = _random_q(s.robot, np.random.default_rng(SEED))
+    q = _random_q(s.robot, rng)
     np.testing.assert_allclose(s.robot.fk(q), ref.fk(q))
     assert s.set_target(s.robot.fk(q)) and len(s.branches) == 8
     assert s.rpf_summary()["kind"] == ref.kind

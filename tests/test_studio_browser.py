@@ -49,6 +49,9 @@ ARM_PIXEL_FRACTION = 0.002
 1 % in the default view; an empty scene has none)."""
 
 
+ATOL_POSE = 1e-9
+"""Closed-form IK reproduces the target pose to about 1e-12; room for 2 pi copies."""
+
 GHOST_PIXEL_FRACTION = 0.001
 """The translucent ghost arms add at least this share of the view's pixels."""
 
@@ -250,7 +253,7 @@ def test_target_shows_the_eight_labelled_branches(page, studio, shots):
     page.get_by_role("button", name=label).click()
     _wait(lambda: ik.configuration(robot, state.q) == tuple(ref.config[k]),
           f"the arm on {label}")
-    np.testing.assert_allclose(state.flange_pose(), T, atol=1e-9)
+    np.testing.assert_allclose(state.flange_pose(), T, atol=ATOL_POSE)
     _tab(page, "Move")
     want = f"xyz [mm]: {_fmt(1000 * T[:3, 3])}"
     _wait(lambda: _pose_text(page) == want, "the readout at the target")
@@ -326,7 +329,7 @@ def test_path_record_solve_and_simulate(page, studio):
     page.get_by_role("button", name="Play").click()
     _wait(lambda: studio.play_thread is not None, "the playback to start")
     studio.play_thread.join(timeout=60)
-    np.testing.assert_allclose(state.q, end, atol=1e-9)
+    np.testing.assert_allclose(state.q, end, atol=ATOL_POSE)
     _wait(lambda: abs(studio.sliders[0].value - np.rad2deg(end[0])) < 0.05,
           "the sliders at the end of the path")
     page.get_by_role("button", name="Simulate closed loop").click()
