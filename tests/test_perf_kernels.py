@@ -276,6 +276,27 @@ def test_failed_compile_falls_back_with_warning(monkeypatch):
     assert _jit.kernels("rpf.sim._jit") is None  # remembered: no second warning
 
 
+def test_ik_compile_failure_on_first_call_falls_back(monkeypatch, rng):
+    """The IK entry points compile on their first call: a failure there warns,
+    turns the kernel off and returns the float kernel's rows."""
+    from rpf.ik import _jit as ik_jit
+
+    def broken(*args):
+        raise ik_jit.nb.core.errors.TypingError("simulated typing error")
+
+    robot = rpf.load_robot("abb_irb1400")
+    T = robot.fk(rng.uniform(-1, 1, (3, 6)))
+    ref, ref1 = rpf.ik.solve_batch(robot, T), rpf.ik.solve(robot, T[0])
+    monkeypatch.setattr(_jit, "_LOADED", dict(_jit._LOADED))
+    for name in ("solve_many", "solve_one"):
+        monkeypatch.setattr(ik_jit, name, broken)
+    with pytest.warns(_jit.JITFallbackWarning, match="simulated typing error"):
+        sb = rpf.ik.solve_batch(robot, T)
+    assert _jit.kernels("rpf.ik._jit") is None
+    np.testing.assert_array_equal(sb.valid, ref.valid)
+    np.testing.assert_array_equal(rpf.ik.solve(robot, T[0]).q, ref1.q)
+
+
 def test_disabled_by_environment(monkeypatch):
     monkeypatch.setenv(_jit.DISABLE_ENV, "1")
     monkeypatch.setattr(_jit, "_LOADED", {})

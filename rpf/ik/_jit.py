@@ -375,6 +375,22 @@ _MAX_CACHED = 512
 _MASKS = [[bool(m >> i & 1) for i in range(8)] for m in range(256)]
 
 
+_COMPILE_ERRORS = (nb.core.errors.NumbaError, TypeError)
+
+
+def _give_up(exc) -> None:
+    """Warn once and turn this kernel off for the process (numpy kernels run)."""
+    import warnings
+
+    from rpf import _jit
+
+    _jit._LOADED[__name__] = None
+    warnings.warn(f"compiling {__name__} with numba failed ({type(exc).__name__}: "
+                  f"{exc}); rpf uses its numpy kernels", _jit.JITFallbackWarning,
+                  stacklevel=4)
+    return None
+
+
 def _consts(P) -> tuple:
     entry = _CONSTS.get(id(P))
     if entry is None or entry[0] is not P:
@@ -401,7 +417,10 @@ def one(P, T, refs):
         C = C.copy()
         C[REFS:SIZE] = refs
     q = np.empty((8, 6))
-    code = solve_one(C, T, q)
+    try:
+        code = solve_one(C, T, q)
+    except _COMPILE_ERRORS as exc:  # compiled on the first call: fall back
+        return _give_up(exc)
     if code < 0:
         return None
     valid, sing = _MASKS[code >> 1 & 255], _MASKS[code >> 9 & 255]
@@ -438,7 +457,10 @@ def batch(P, T, refs):
     valid = np.empty((N, 8), dtype=bool)
     sing = np.empty((N, 8), dtype=bool)
     flags = np.empty(N, dtype=np.int8)
-    solve_many(C, T, r, q, valid, sing, flags)
+    try:
+        solve_many(C, T, r, q, valid, sing, flags)
+    except _COMPILE_ERRORS as exc:  # compiled on the first call: fall back
+        return _give_up(exc)
     if N and flags.max() > 0:
         if flags.max() > 1:
             bad = np.flatnonzero(flags > 1)
