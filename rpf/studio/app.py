@@ -367,7 +367,9 @@ class Studio(FilesTab, PathTab):
 
 def serve(source=None, host: str = "127.0.0.1", port: int = 8080, *,
           quiet: bool = False, package_paths=()) -> None:
-    """Open ``source`` (robot name / file; default `DEFAULT_ROBOT`) and serve forever.
+    """Open a robot and serve the studio until interrupted.
+
+    ``source``: robot name or file (default `DEFAULT_ROBOT`).
 
     Prints the URL, then blocks until interrupted (Ctrl-C).
     """

@@ -11,7 +11,7 @@ from rpf.studio.app_path import guarded
 
 
 class FilesTab:
-    """File callbacks (uses the Studio's state, lock, upload and save widgets)."""
+    """Upload, save and download callbacks of `Studio`."""
 
     @guarded
     def _upload(self) -> None:

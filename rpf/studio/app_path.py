@@ -21,7 +21,7 @@ def _fmt_vec(v, digits: int = 1) -> str:
 
 
 def guarded(method):
-    """Report any exception of a GUI callback in the status line instead of raising.
+    """Show a GUI callback's unexpected exception in the status line.
 
     Expected user errors are already messages of `StudioState`; this is the net for
     the rest, so that the page says what happened and the server keeps serving.
@@ -40,7 +40,7 @@ def guarded(method):
 
 
 class PathTab:
-    """Path-tab widgets and callbacks (uses the Studio's state, lock, server)."""
+    """Path-tab widgets and callbacks of `Studio`."""
 
     def _build_path_tab(self) -> None:
         gui = self.server.gui

@@ -16,10 +16,12 @@ from rpf.robot import Robot
 
 
 class FilesMixin:
-    """File methods of `StudioState` (uses its ``robot``, ``open`` and ``message``)."""
+    """Open and export methods of `StudioState`."""
 
     def open_upload(self, name: str, content: bytes) -> bool:
-        """Open a file sent by the browser (.toml, .urdf, .xacro); False + message.
+        """Open a file sent by the browser; False + message on error.
+
+        Accepted: .toml robot files, .urdf and .xacro.
 
         The bytes are written to a temporary folder under their own file name, so
         the loaders see a real path (xacro ``$(find ...)`` and relative meshes need
@@ -39,7 +41,7 @@ class FilesMixin:
 
     # --- exports ----------------------------------------------------------------------
     def exports(self) -> dict[str, tuple[str, callable]]:
-        """Available exports: label -> (file name, function returning the text).
+        """Available exports: label -> (file name, text function).
 
         MJCF and OPW YAML appear only when the library has them.
         """
@@ -76,7 +78,9 @@ def library_name_of(source) -> str:
 
 
 def open_robot(source, package_paths=()) -> Robot:
-    """A `Robot` from a Robot, library name, robot file, URDF / xacro path or text.
+    """A `Robot` from any source the studio opens.
+
+    ``source``: a Robot, library name, robot file, URDF / xacro path or URDF text.
 
     ``package_paths`` (folders holding ROS packages) resolve ``$(find PKG)`` and
     ``package://`` in a xacro or URDF, as in `rpf.from_urdf`.

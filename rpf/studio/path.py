@@ -21,7 +21,7 @@ SEGMENT_TIME_S: float = 1.0
 
 
 class PathMixin:
-    """Path methods of `rpf.studio.state.StudioState` (uses its robot, q, message)."""
+    """Path methods of `rpf.studio.state.StudioState`."""
 
     def reset_path(self) -> None:
         """Forget the recorded points and every result derived from them."""
@@ -33,7 +33,7 @@ class PathMixin:
         self.sim_result = None
 
     def record_point(self) -> int:
-        """Append the current end-frame pose; returns the number of points."""
+        """Append the current end-frame pose; return the point count."""
         self.path_points.append(self.flange_pose())
         self._path_changed()
         self.message = f"recorded point {len(self.path_points)}"
@@ -45,7 +45,7 @@ class PathMixin:
                 for T in self.path_points]
 
     def edit_point(self, index: int, xyz_mm, rpy_deg) -> bool:
-        """Replace point ``index`` (0-based) by a pose in mm / deg; False + message."""
+        """Replace point ``index`` (0-based) by a pose in mm and deg."""
         try:
             if not 0 <= index < len(self.path_points):
                 raise ValueError(f"point must be 1..{len(self.path_points)}, "
@@ -71,7 +71,7 @@ class PathMixin:
         return True
 
     def solve_path(self) -> bool:
-        """`rpf.ik.follow_path` from the current joints through the points."""
+        """Solve the points with `rpf.ik.follow_path` from the joints."""
         from rpf import ik
 
         try:
@@ -106,18 +106,21 @@ class PathMixin:
         return spline_trajectory(sol.q, segment_time=SEGMENT_TIME_S)
 
     def play_frames(self) -> np.ndarray:
-        """Joint values [rad] of the playback, (n_frames, n), at `PLAY_RATE_HZ`."""
+        """Joint values [rad] of the playback, shape (n_frames, n).
+
+        Sampled at `PLAY_RATE_HZ` along `trajectory`.
+        """
         traj = self.trajectory()
         t = np.arange(0.0, traj.duration + 0.5 / PLAY_RATE_HZ, 1.0 / PLAY_RATE_HZ)
         return traj.evaluate(t)[0]
 
     @property
     def can_simulate(self) -> bool:
-        """True when the robot has the motors and inertials a simulation needs."""
+        """True when the robot has motors and inertials to simulate."""
         return self.robot.motors is not None and self.robot.inertials is not None
 
     def simulate_path(self) -> bool:
-        """Closed-loop `rpf.sim.simulate` of the solved path; False + message."""
+        """Run `rpf.sim.simulate` along the solved path."""
         from rpf import sim
 
         try:

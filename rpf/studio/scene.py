@@ -59,7 +59,7 @@ class Scene:
 
     # --- arm --------------------------------------------------------------------------
     def set_robot(self, robot) -> None:
-        """Draw a new robot (removes ghosts and workspace of the previous one)."""
+        """Draw a new robot, removing the previous one's nodes."""
         from viser.extras import ViserUrdf
 
         for node in (self.arm, *self.ghosts):
@@ -98,7 +98,7 @@ class Scene:
                 f"/ghost_label{i}", "", visible=False, anchor="bottom-left"))
 
     def show_branches(self, robot, branches, on_click) -> None:
-        """Draw the eight branches of the target (hide them for ``branches`` = [])."""
+        """Draw the eight branches; ``branches = []`` hides them."""
         if branches and not self.ghosts:
             self._make_ghosts(on_click)
         for i, g in enumerate(self.ghosts):
@@ -138,7 +138,7 @@ class Scene:
 
     # --- workspace --------------------------------------------------------------------
     def show_envelope(self, swept, visible: bool) -> None:
-        """Show or hide the 1-2-3 envelope mesh of ``swept`` (a SweptEnvelope)."""
+        """Show or hide the 1-2-3 envelope mesh of a SweptEnvelope."""
         if visible and self.envelope is None:
             self.envelope = self.server.scene.add_mesh_simple(
                 "/workspace/envelope", swept.vertices.astype(np.float32),
@@ -148,7 +148,7 @@ class Scene:
             self.envelope.visible = visible
 
     def show_section(self, loops, visible: bool) -> None:
-        """Show or hide the 2-3 section (closed loops [m]); redrawn each call."""
+        """Show or hide the 2-3 section (closed loops [m])."""
         if self.section is not None:
             self.section.remove()
             self.section = None
@@ -160,6 +160,7 @@ class Scene:
                 thickness=0.006)
 
     def hide_workspace(self) -> None:
+        """Remove the envelope mesh and the section."""
         for node in (self.envelope, self.section):
             if node is not None:
                 node.remove()

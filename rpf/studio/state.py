@@ -65,7 +65,7 @@ def branch_label(config) -> str:
 
 @dataclass(frozen=True)
 class Branch:
-    """One of the eight IK branches of the target, as the IK panel shows it.
+    """One of the eight IK branches of the target.
 
     ``q`` [rad] is the row of `rpf.ik.solve` (NaN when unreachable); ``q_limits`` the
     copy of it (2 pi shifts) inside the joint limits, or None; ``status`` one of
@@ -134,7 +134,7 @@ class StudioState(FilesMixin, PathMixin):
         self.reset_path()
 
     def open(self, source) -> bool:
-        """Open a library robot, robot file, URDF or xacro; False + message on error."""
+        """Open a robot (name, file, URDF, xacro); False + message."""
         try:
             robot = open_robot(source, self.package_paths)
         except (ValueError, OSError, ImportError) as exc:
@@ -182,10 +182,10 @@ class StudioState(FilesMixin, PathMixin):
         return {"K": K, "kind": kind, "verdict": verdict, "reason": reason}
 
     def dh_rows(self) -> list[dict]:
-        """The D-H table in mm and degrees, one dict per joint (keys `DH_FIELDS`).
+        """The D-H table in mm and degrees, one dict per joint.
 
-        Values are rounded to 1e-9 of their unit (no ``-0`` or ``89.99999999998``
-        from an imported URDF in the fields).
+        Keys: `DH_FIELDS` plus ``lower_deg``, ``upper_deg``. Values are rounded to
+        1e-9 of their unit (no ``-0`` or ``89.99999999998`` from an imported URDF).
         """
         r = self.robot
 
@@ -210,11 +210,24 @@ class StudioState(FilesMixin, PathMixin):
                 "finite velocity limits": bool(np.isfinite(r.velocity_limit).all())}
 
     def edit_dh(self, row: int, field: str, value) -> bool:
-        """Change one D-H entry (units of `DH_FIELDS`) and rebuild the robot.
+        """Change one D-H entry and rebuild the robot.
 
-        Returns False, with the reason in `message`, for a non-number, an alpha
-        outside `ALPHA_CHOICES_DEG`, a sign other than +-1, or a table the `Robot`
-        validation rejects; the robot is then unchanged.
+        Parameters
+        ----------
+        row : int
+            Joint index, 0-based.
+        field : str
+            One of `DH_FIELDS` (``a_mm``, ``d_mm``, ``alpha_deg``, ``offset_deg``,
+            ``sign``).
+        value : str or float
+            The entry as typed, in the column's unit.
+
+        Returns
+        -------
+        bool
+            False, with the reason in `message`, for a non-number, an alpha outside
+            `ALPHA_CHOICES_DEG`, a sign other than +-1, or a table the `Robot`
+            validation rejects; the robot is then unchanged.
         """
         r = self.robot
         what = f"joint {row + 1} {field}"
@@ -274,7 +287,7 @@ class StudioState(FilesMixin, PathMixin):
         return 1000 * T[:3, 3], np.rad2deg(tf.rpy_from_matrix(T[:3, :3]))
 
     def singularity(self) -> dict:
-        """The singularity measures at the current joints and a warning text.
+        """Singularity measures at the current joints, with a warning.
 
         Keys ``c_b_m``, ``c_i_m``, ``sin_theta5``, ``manipulability``, ``sigma_min``
         (from `rpf.singularity.analyze`, local flange Jacobian), ``kinds`` and
@@ -340,7 +353,7 @@ class StudioState(FilesMixin, PathMixin):
         return True
 
     def apply_numeric(self) -> bool:
-        """Put the arm on the numerical solution if it converged; False + message."""
+        """Put the arm on the converged numerical solution."""
         r = self.numeric
         if r is None or not r.converged:
             self.message = "no converged numerical IK solution"
@@ -351,7 +364,7 @@ class StudioState(FilesMixin, PathMixin):
 
     @property
     def branches(self) -> list[Branch]:
-        """The eight branches of the target in the thesis order ([] without one)."""
+        """The eight branches of the target in the thesis order, or []."""
         if self.ik is None:
             return []
         from rpf import ik
@@ -373,7 +386,7 @@ class StudioState(FilesMixin, PathMixin):
         return out
 
     def apply_branch(self, index: int) -> bool:
-        """Put the arm on branch ``index``; False + message unless it is valid."""
+        """Put the arm on branch ``index`` if it is valid."""
         bs = self.branches
         if not 0 <= index < len(bs):
             self.message = "no IK target: drag the target frame first"
@@ -388,7 +401,9 @@ class StudioState(FilesMixin, PathMixin):
 
     # --- workspace --------------------------------------------------------------------
     def workspace(self):
-        """`rpf.workspace.envelope_123` of the wrist centre (cached per robot).
+        """The 1-2-3 envelope of the wrist centre (cached per robot).
+
+        From `rpf.workspace.envelope_123`.
 
         Sampled with `ENVELOPE_STEP_DEG`, `ENVELOPE_DELTA_M`, `ENVELOPE_THETA_STEP_DEG`.
         """
@@ -402,7 +417,7 @@ class StudioState(FilesMixin, PathMixin):
         return self._swept
 
     def section_23(self) -> list[np.ndarray]:
-        """The 2-3 section [m, world] at the joint-1 angle closest to the current one.
+        """The 2-3 section [m, world] at the current joint-1 angle.
 
         The boundary loops of the swept envelope's ``sheets`` at that theta1.
         """
