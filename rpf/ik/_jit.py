@@ -231,7 +231,8 @@ def branch(C, x, y, acos_c, sin_c, u, AE, a1, n1, theta2_ref, theta4_ref):
 def _q(C, j, theta):
     """Joint j's value in (-pi, pi] of D-H angle theta (``_q_from_theta``)."""
     v = (theta - C[OFFSET + j]) * C[SIGN + j]
-    return v + C[TWO_PI] * math.floor((C[PI] - v) * C[INV_TWO_PI])
+    # np.floor stays a float (math.floor would round-trip through int64)
+    return v + C[TWO_PI] * np.floor((C[PI] - v) * C[INV_TWO_PI])
 
 
 @nb.njit(**_OPTS)
