@@ -7,7 +7,8 @@ imports viser and yourdfpy on first use. See ``docs/studio.md``.
 
 from __future__ import annotations
 
-from rpf.studio.state import DEFAULT_ROBOT, Branch, StudioState, branch_label
+from rpf.studio.ik import Branch, branch_label
+from rpf.studio.state import DEFAULT_ROBOT, StudioState
 
 
 def __getattr__(name: str):

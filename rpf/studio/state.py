@@ -12,7 +12,6 @@ the viser layer only shows text and never holds a second implementation of a num
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -20,6 +19,7 @@ from rpf import transforms as tf
 from rpf.errors import NotRPFError
 from rpf.robot import Robot
 from rpf.studio.files import FilesMixin, library_name_of, open_robot
+from rpf.studio.ik import IKMixin
 from rpf.studio.path import PathMixin
 
 DEFAULT_ROBOT: str = "puma560"
@@ -54,32 +54,6 @@ ENVELOPE_THETA_STEP_DEG: float = 12.0
 DH_FIELDS: tuple[str, ...] = ("a_mm", "d_mm", "alpha_deg", "offset_deg", "sign")
 """Editable columns of a D-H row (units in the names)."""
 
-BRANCH_STATUSES: tuple[str, ...] = ("valid", "out of limits", "unreachable")
-
-
-def branch_label(config) -> str:
-    """The label of an IK branch, e.g. ``A=+1 E=-1 W=+1``."""
-    a, e, w = (int(x) for x in config)
-    return f"A={a:+d} E={e:+d} W={w:+d}"
-
-
-@dataclass(frozen=True)
-class Branch:
-    """One of the eight IK branches of the target.
-
-    ``q`` [rad] is the row of `rpf.ik.solve` (NaN when unreachable); ``q_limits`` the
-    copy of it (2 pi shifts) inside the joint limits, or None; ``status`` one of
-    `BRANCH_STATUSES`.
-    """
-
-    index: int
-    config: tuple[int, int, int]
-    label: str
-    status: str
-    q: np.ndarray
-    q_limits: np.ndarray | None
-
-
 def _number(text, what: str) -> float:
     try:
         value = float(str(text).strip())
@@ -90,7 +64,7 @@ def _number(text, what: str) -> float:
     return value
 
 
-class StudioState(FilesMixin, PathMixin):
+class StudioState(FilesMixin, IKMixin, PathMixin):
     """Everything ``rpf studio`` shows, computed by the library.
 
     Parameters
@@ -317,87 +291,6 @@ class StudioState(FilesMixin, PathMixin):
                 "sin_theta5": float(np.sin(rep.theta[4])),
                 "manipulability": rep.manipulability, "sigma_min": rep.sigma_min,
                 "kinds": rep.kinds, "warning": warning}
-
-    # --- inverse kinematics -----------------------------------------------------------
-    def set_target(self, T) -> bool:
-        """Solve target pose T [m]; False + message on error.
-
-        An RPF arm gets its eight closed-form branches (`branches`); any other arm
-        one numerical solution from the current joints (`numeric`, from
-        `rpf.ik.solve_numeric`), with the reason the closed form does not apply.
-        """
-        from rpf import ik
-
-        self.target, self.ik, self.numeric = None, None, None
-        try:
-            T = tf.check_pose(T, "target pose")
-            if self.robot.is_rpf:
-                self.ik = ik.solve(self.robot, T, q_seed=self.q_full)
-            else:
-                self.numeric = ik.solve_numeric(self.robot, T, self.q)
-        except ValueError as exc:
-            self.ik = self.numeric = None
-            self.message = f"IK: {exc}"
-            return False
-        self.target = np.array(T)
-        if self.ik is not None:
-            self.message = f"IK: {int(self.ik.n_valid)} of 8 branches exist"
-        else:
-            r = self.numeric
-            self.message = (
-                f"IK: closed form does not apply ({self.rpf_summary()['reason']}); "
-                f"numerical IK from the current joints "
-                f"{'converged' if r.converged else 'did not converge'} in "
-                f"{r.iterations} iterations, position error "
-                f"{1000 * r.error_pos:.3g} mm")
-        return True
-
-    def apply_numeric(self) -> bool:
-        """Put the arm on the converged numerical solution."""
-        r = self.numeric
-        if r is None or not r.converged:
-            self.message = "no converged numerical IK solution"
-            return False
-        self.q = np.clip(r.q, self.lower, self.upper)
-        self.message = "arm moved to the numerical IK solution"
-        return True
-
-    @property
-    def branches(self) -> list[Branch]:
-        """The eight branches of the target in the thesis order, or []."""
-        if self.ik is None:
-            return []
-        from rpf import ik
-
-        cand = ik.within_limits(self.robot, self.ik)
-        out = []
-        for i in range(8):
-            rows = np.flatnonzero(cand.branch == i)
-            if not self.ik.valid[i]:
-                status, ql = "unreachable", None
-            elif rows.size:
-                k = rows[np.argmin(np.abs(cand.q[rows] - self.q).max(axis=1))]
-                status, ql = "valid", cand.q[k].copy()
-            else:
-                status, ql = "out of limits", None
-            cfg = tuple(int(c) for c in self.ik.config[i])
-            out.append(Branch(i, cfg, branch_label(cfg), status,
-                              self.ik.q[i].copy(), ql))
-        return out
-
-    def apply_branch(self, index: int) -> bool:
-        """Put the arm on branch ``index`` if it is valid."""
-        bs = self.branches
-        if not 0 <= index < len(bs):
-            self.message = "no IK target: drag the target frame first"
-            return False
-        b = bs[index]
-        if b.q_limits is None:
-            self.message = f"{b.label} is {b.status}: the arm stays where it is"
-            return False
-        self.q = b.q_limits.copy()
-        self.message = f"arm moved to {b.label}"
-        return True
 
     # --- workspace --------------------------------------------------------------------
     def workspace(self):
