@@ -49,8 +49,9 @@ REFS = TOOL_INV + 16  # theta1, theta2, theta4 references without a seed
 SIZE = REFS + 3
 
 _OPTS = {"cache": True, "nogil": True, "error_model": "numpy"}
-# numba-level inlining only for the one-line helpers: inlining the steps too runs
-# 7 % faster but doubles the cold compile time (4.6 s against 2.6 s of CPU)
+# numba-level inlining for the one-line helpers and for `arm` and `branch` (into
+# `_pose` only: 8 % faster for 0.1 s more compile); inlining `_hypot` and the
+# entry points' helpers as well doubles the cold compile time
 _INLINE = dict(_OPTS, inline="always")
 _HYPOT_MIN = 2.2250738585072014e-308  # smallest normal double
 _HYPOT_MAX = 8.98846567431158e307  # 2^1023: the scale 2^-e stays a normal double
@@ -157,7 +158,7 @@ def wrist_centre(C, n, a, p):
             p[2] - a6 * n[2] - k * a[2])
 
 
-@nb.njit(**_OPTS)
+@nb.njit(**_INLINE)
 def arm(C, px, py, pz, A, theta1_ref):
     """`rpf.ik._steps.arm` without ``edge`` (the kernel defers nothing)."""
     rxy2 = px * px + py * py
@@ -196,7 +197,7 @@ def in_frame3(C, c23, s23, h, cross, K1_wz):
             C[K23] * (s23 * h - K1_wz * c23))
 
 
-@nb.njit(**_OPTS)
+@nb.njit(**_INLINE)
 def branch(C, x, y, acos_c, sin_c, u, AE, a1, n1, theta2_ref, theta4_ref):
     """`rpf.ik._steps.branch` without ``near`` (the kernel defers nothing)."""
     th3 = C[GAMMA] - AE * acos_c
