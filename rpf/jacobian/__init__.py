@@ -53,6 +53,7 @@ REFERENCE_FRAMES: dict[str, pin.ReferenceFrame] = {
 # Pinocchio reference frame
 _LAST: list = [lambda: None, None, None, None, None, None, None, None]
 _FLOAT = np.dtype(np.float64)
+_BY_KEY: dict[tuple, tuple] = {}  # (id(robot), frame, link) -> the same entries
 
 
 def _reference(frame: str) -> pin.ReferenceFrame:
@@ -93,6 +94,10 @@ def jacobian(robot, q, *, frame: str = "world", link: str = END_FRAME):
     (6, 6)
     """
     last = _LAST
+    if not (last[1] is frame and last[2] is link and last[0]() is robot):
+        entry = _BY_KEY.get((id(robot), frame, link))  # an earlier call's set-up
+        if entry is not None and entry[0]() is robot:
+            last[:] = entry
     if (last[1] is frame and last[2] is link and last[0]() is robot
             and type(q) is np.ndarray and q.shape == last[6] and q.dtype is _FLOAT
             and math.isfinite(sum(q.tolist()))):
@@ -103,8 +108,10 @@ def jacobian(robot, q, *, frame: str = "world", link: str = END_FRAME):
     model, data = model_data(robot)
     fid = end_frame_id(model, link)
     if isinstance(robot, Robot):
-        last[:] = (weakref.ref(robot), frame, link, model, data, fid, (model.nq,),
-                   ref)
+        key = (id(robot), frame, link)
+        last[:] = _BY_KEY[key] = (
+            weakref.ref(robot, lambda _, k=key, d=_BY_KEY: d.pop(k, None)), frame,
+            link, model, data, fid, (model.nq,), ref)
     arr = np.asarray(q)
     if arr.dtype == _FLOAT and arr.shape == (model.nq,) and np.isfinite(arr).all():
         # computeFrameJacobian returns a new array (it owns its data)
