@@ -412,7 +412,7 @@ def one(P, T, refs):
     """
     if type(T) is not np.ndarray or T.dtype is not _FLOAT or T.shape != (4, 4):
         return None
-    if not (T.flags.c_contiguous and T.flags.writeable):
+    if not T.flags.carray:  # C-ordered, aligned and writeable
         T = np.array(T)  # one compiled signature: C-ordered, writeable
     C = _consts(P)[1]
     if not (refs[0] is P.offset1 and refs[1] is P.offset2 and refs[2] is P.offset4):
@@ -446,7 +446,7 @@ def batch(P, T, refs):
             or T.shape[1:] != (4, 4)):
         return None
     _, C, default = _consts(P)
-    if not (T.flags.c_contiguous and T.flags.writeable):
+    if not T.flags.carray:  # C-ordered, aligned and writeable
         T = np.array(T)  # one compiled signature: C-ordered, writeable
     N = T.shape[0]
     if refs[0] is P.offset1 and refs[1] is P.offset2 and refs[2] is P.offset4:
