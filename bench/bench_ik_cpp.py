@@ -34,8 +34,8 @@ ROBOT = "abb_irb2400_10"
 N_POSES = 10_000
 N_CHECK = 1_000
 REPEATS_CPP = 31
-REPEATS = 15
-N_SINGLE = 500  # poses for the one-pose timings
+REPEATS = 31
+N_SINGLE = 200  # poses for the one-pose timings
 SET_TOL_RAD = 1e-9
 """Largest wrapped joint difference for two solutions to count as the same."""
 EIGEN_DIRS = ("/usr/include/eigen3", "/usr/local/include/eigen3")
@@ -152,11 +152,13 @@ def compare_sets(q_rpf, valid, q_cpp):
 
 
 def best(fn, repeats=REPEATS) -> float:
+    """Best CPU time [s] of ``fn()`` (this process only, like the C++ "cpu best",
+    so that the other jobs of a shared machine inflate it less)."""
     t = np.inf
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        t = min(t, time.perf_counter() - t0)
+        t = min(t, time.process_time() - t0)
     return t
 
 
@@ -208,22 +210,23 @@ def main() -> int:
     t_fkb = best(lambda: robot.fk(Q)) / N_POSES
     load1 = os.getloadavg()
     rows = [
-        ("rpf.ik.solve_batch, N = 10,000 (per pose)", t_batch, t_cpp_inv, 1.2),
-        ("rpf.ik.solve, one pose", t_solve, t_cpp_inv, 10.0),
+        ("rpf.ik.solve_batch, N = 10,000 (per pose)", t_batch, cpu_cpp_inv, 1.2),
+        ("rpf.ik.solve, one pose", t_solve, cpu_cpp_inv, 10.0),
         ("rpf.ik.solve_batch, N = 1", t_batch1, t_solve, 2.0),
-        ("robot.fk, one q", t_fk1, t_cpp_fk, 15.0),
-        ("robot.fk, N = 10,000 (per q)", t_fkb, t_cpp_fk, 2.0),
+        ("robot.fk, one q", t_fk1, cpu_cpp_fk, 15.0),
+        ("robot.fk, N = 10,000 (per q)", t_fkb, cpu_cpp_fk, 2.0),
     ]
     print(f"\nC++ (g++ {' '.join(CXXFLAGS)}), best of {REPEATS_CPP} over "
-          f"{N_POSES} poses: inverse() {t_cpp_inv * 1e9:.0f} ns/pose (CPU "
-          f"{cpu_cpp_inv * 1e9:.0f}), forward() {t_cpp_fk * 1e9:.0f} ns/q (CPU "
-          f"{cpu_cpp_fk * 1e9:.0f}); rpf best of {REPEATS}")
+          f"{N_POSES} poses: inverse() {cpu_cpp_inv * 1e9:.0f} ns/pose CPU (wall "
+          f"{t_cpp_inv * 1e9:.0f}), forward() {cpu_cpp_fk * 1e9:.0f} ns/q CPU (wall "
+          f"{t_cpp_fk * 1e9:.0f}); rpf: best CPU time of {REPEATS} repeats; the "
+          f"ratios compare CPU times")
     print(f"load average (1, 5, 15 min): {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}"
           f" at start, {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} at end, "
           f"{os.cpu_count()} CPUs\n")
-    print(f"{'what':44s} {'rpf [ns]':>10s} {'reference':>22s} {'ratio':>7s} "
+    print(f"{'what':44s} {'rpf CPU ns':>10s} {'reference':>22s} {'ratio':>7s} "
           f"{'target':>7s}")
-    refs = {t_cpp_inv: "C++ inverse()", t_cpp_fk: "C++ forward()",
+    refs = {cpu_cpp_inv: "C++ inverse()", cpu_cpp_fk: "C++ forward()",
             t_solve: "rpf.ik.solve"}
     for what, t, ref, target in rows:
         label = f"{refs[ref]} {ref * 1e9:.0f}"
