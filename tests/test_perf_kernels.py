@@ -161,7 +161,7 @@ def test_ik_kernel_general_base_tool(K, rng):
 def test_hypot_is_cpython_hypot(rng):
     import numba as nb
 
-    from rpf.ik._jit import _hypot
+    from rpf._jit._fp import hypot as _hypot
 
     @nb.njit
     def many(x, y, out):

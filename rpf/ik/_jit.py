@@ -4,7 +4,7 @@ One compiled function per analytic step of `rpf.ik._steps`, under the same
 name, with the same operation order as its ``MATH`` (Python float) path, so
 that the kernel reproduces `_theta_rows` of `rpf.ik._closed` bit for bit:
 numba's ``atan2``, ``sin``, ``cos`` and ``sqrt`` are the C library's, as
-Python's ``math`` ones are, and `_hypot` is CPython's two-argument
+Python's ``math`` ones are, and `rpf._jit._fp.hypot` is CPython's two-argument
 ``math.hypot`` (libm's ``hypot``, which numpy and numba call, differs in the
 last bit on ~0.1 % of arguments). `solve` and `solve_batch` both run it, so
 their rows are bit-identical for every pose. Every number, tolerances
@@ -20,11 +20,9 @@ import math
 
 import numba as nb
 import numpy as np
-from llvmlite import ir
-from numba.core import types
-from numba.extending import intrinsic
 
 from rpf import transforms as tf
+from rpf._jit._fp import hypot
 from rpf.ik._types import LABEL_CHECK_REL, WRIST_SINGULAR_TOL
 
 FIELDS: tuple[str, ...] = (
@@ -50,11 +48,9 @@ SIZE = REFS + 3
 
 _OPTS = {"cache": True, "nogil": True, "error_model": "numpy"}
 # numba-level inlining for the one-line helpers and for `arm` and `branch` (into
-# `_pose` only: 8 % faster for 0.1 s more compile); inlining `_hypot` and the
+# `_pose` only: 8 % faster for 0.1 s more compile); inlining `hypot` and the
 # entry points' helpers as well doubles the cold compile time
 _INLINE = dict(_OPTS, inline="always")
-_HYPOT_MIN = 2.2250738585072014e-308  # smallest normal double
-_HYPOT_MAX = 8.98846567431158e307  # 2^1023: the scale 2^-e stays a normal double
 
 
 def pack(P) -> np.ndarray:
@@ -72,71 +68,6 @@ def pack(P) -> np.ndarray:
         C[at:at + 16] = np.eye(4).ravel() if M is None else np.ravel(M)
     C[REFS:SIZE] = P.offset1, P.offset2, P.offset4
     return C
-
-
-@intrinsic
-def _fma(typingctx, a, b, c):
-    """a * b + c rounded once (LLVM's fma): the exact low part of a product."""
-    sig = types.float64(types.float64, types.float64, types.float64)
-
-    def codegen(context, builder, signature, args):
-        d = ir.DoubleType()
-        fn = builder.module.declare_intrinsic("llvm.fma", [d], ir.FunctionType(
-            d, [d, d, d]))
-        return builder.call(fn, args)
-
-    return sig, codegen
-
-
-@intrinsic
-def _frexp_scale(typingctx, x):
-    """2^-e for a normal x = m 2^e with m in [0.5, 1), the scale of ``frexp``."""
-    sig = types.float64(types.float64)
-
-    def codegen(context, builder, signature, args):
-        i64 = ir.IntType(64)
-        bits = builder.bitcast(args[0], i64)
-        field = builder.and_(builder.lshr(bits, ir.Constant(i64, 52)),
-                             ir.Constant(i64, 0x7FF))
-        out = builder.shl(builder.sub(ir.Constant(i64, 2045), field),
-                          ir.Constant(i64, 52))
-        return builder.bitcast(out, ir.DoubleType())
-
-    return sig, codegen
-
-
-@nb.njit(**_OPTS)
-def _hypot(x, y):
-    """``math.hypot(x, y)`` of CPython (its ``vector_norm``) for finite x, y.
-
-    Scaled by a power of two, the squares summed without loss (their low
-    parts by fma, the sums by Fast2Sum), the square root corrected once by its
-    residual: the value of ``math.hypot`` to the last bit (tests check it).
-    """
-    x, y = abs(x), abs(y)
-    big = y if y > x else x
-    if big == 0.0:
-        return big
-    if not _HYPOT_MIN <= big <= _HYPOT_MAX:  # subnormal or huge: never a pose
-        return math.hypot(x, y)
-    scale = _frexp_scale(big)
-    csum, frac1, frac2 = 1.0, 0.0, 0.0
-    for v in (x, y):
-        v = v * scale
-        hi = v * v
-        s = csum + hi
-        frac2 += (csum - s) + hi
-        csum = s
-        frac1 += _fma(v, v, -hi)
-    h = math.sqrt(csum - 1.0 + (frac1 + frac2))
-    hi = -h * h
-    s = csum + hi
-    frac2 += (csum - s) + hi
-    csum = s
-    frac1 += _fma(-h, h, -hi)
-    v = csum - 1.0 + (frac1 + frac2)
-    h += v / (2.0 * h)
-    return h / scale
 
 
 @nb.njit(**_INLINE)
@@ -162,7 +93,7 @@ def wrist_centre(C, n, a, p):
 def arm(C, px, py, pz, A, theta1_ref):
     """`rpf.ik._steps.arm` without ``edge`` (the kernel defers nothing)."""
     rxy2 = px * px + py * py
-    rxy = _hypot(px, py)
+    rxy = hypot(px, py)
     r2 = (rxy - C[ABSD]) * (rxy + C[ABSD])
     r = math.sqrt(_nonneg(r2))
     Ar = r * A
@@ -173,7 +104,7 @@ def arm(C, px, py, pz, A, theta1_ref):
     x = c1 * px + s1 * py - C[A1]
     y = C[K1] * (pz - C[D1])
     cos_e = (x * x + y * y - C[A2_SQ] - C[RHO_SQ]) / C[TWO_A2_RHO]
-    w = _hypot(x, y)
+    w = hypot(x, y)
     one_m = (C[W_SUM] - w) * (C[W_SUM] + w) / C[TWO_A2_RHO]
     one_p = (w - C[W_DIF]) * (w + C[W_DIF]) / C[TWO_A2_RHO]
     sin_sq = one_m * one_p
@@ -211,7 +142,7 @@ def branch(C, x, y, acos_c, sin_c, u, AE, a1, n1, theta2_ref, theta4_ref):
     if C[K6] < 0:
         mx, my, mz = -mx, -my, -mz
     nx, ny, nz = in_frame3(C, c23, s23, n1[0], n1[1], n1[2])
-    hyp = _hypot(mx, my)
+    hyp = hypot(mx, my)
     sing = hyp < C[WRIST_TOL]
     cos5 = C[NEG_K4K5] * mz
     th4 = math.atan2(C[K5] * my, C[K5] * mx)
