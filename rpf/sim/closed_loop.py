@@ -199,7 +199,13 @@ class _Plant:
         self._jit = self._jit_args()
 
     def _jit_args(self):
-        """The compiled right-hand side and its constant arguments, or None."""
+        """The compiled right-hand side and its constant arguments, or None.
+
+        None also for a Trajectory subclass: the kernel evaluates the cubic
+        spline of `Trajectory` itself, not an overridden ``evaluate``.
+        """
+        if type(self.traj) is not Trajectory:
+            return None
         k = _jit.kernels("rpf.sim._jit")
         if k is None:
             return None
