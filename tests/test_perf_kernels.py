@@ -35,8 +35,9 @@ FK_ATOL = 1e-14
 """Compiled FK vs the numpy D-H product [m, -]: the same products, summed in
 the same order; measured up to 9e-16 (numpy's matmul may use FMA)."""
 AGREE_RAD = 1e-12
-"""Kernel vs float kernel for a general base/tool (frame 0 by a differently
-rounded 4 x 4 product) away from singularities (docs/ik.md, rule 5)."""
+"""Compiled kernel vs the numpy kernel of solve_batch (docs/ik.md, "Guarantees":
+the two agree within 1e-12 rad; near singularities numpy defers to the float
+kernel, which the compiled one reproduces bit for bit)."""
 OFFSETS_RAD = (0.0, 1e-12, 1e-9, 1e-6, 1e-3)
 """Distances from each singularity in the sampled joint values."""
 
@@ -206,17 +207,21 @@ def test_ik_borderline_and_bad_poses(rng):
     assert rpf.ik.solve_batch(robot, np.zeros((0, 4, 4))).q.shape == (0, 8, 6)
 
 
-def test_ik_numpy_fallback_gives_the_same_rows(monkeypatch, rng):
-    robot = rpf.load_robot("kuka_kr16_2")
-    T = robot.fk(_samples(robot, rng, 10))
-    fast = rpf.ik.solve_batch(robot, T)
-    one = rpf.ik.solve(robot, T[3])
+def test_ik_numpy_fallback_gives_the_same_rows(library, monkeypatch, rng):
+    """The numpy kernel of solve_batch (with its deferral to the float kernel near
+    singularities) against the compiled one: same flags, q within AGREE_RAD, on
+    random and singular poses of every library arm."""
+    cases = [(robot, robot.fk(_samples(robot, rng, 10))) for robot in library]
+    fast = [rpf.ik.solve_batch(robot, T) for robot, T in cases]
+    one = rpf.ik.solve(cases[0][0], cases[0][1][3])
     monkeypatch.setitem(_jit._LOADED, "rpf.ik._jit", None)
-    np.testing.assert_array_equal(rpf.ik.solve(robot, T[3]).q, one.q)
-    slow = rpf.ik.solve_batch(robot, T)
-    np.testing.assert_array_equal(slow.valid, fast.valid)
-    v = fast.valid
-    assert np.abs(tf.wrap_to_pi(slow.q[v] - fast.q[v])).max() <= AGREE_RAD
+    np.testing.assert_array_equal(rpf.ik.solve(cases[0][0], cases[0][1][3]).q, one.q)
+    for (robot, T), f in zip(cases, fast, strict=True):
+        slow = rpf.ik.solve_batch(robot, T)
+        np.testing.assert_array_equal(slow.valid, f.valid, err_msg=robot.name)
+        np.testing.assert_array_equal(slow.wrist_singular, f.wrist_singular)
+        v = f.valid
+        assert np.abs(tf.wrap_to_pi(slow.q[v] - f.q[v])).max() <= AGREE_RAD, robot.name
 
 
 # --- FK -----------------------------------------------------------------------------
