@@ -1,7 +1,9 @@
 """Forward kinematics as functions (layer 2): end frame, all D-H frames, batches.
 
 Thin wrappers over the ``Robot`` methods so that analyses can be written as plain
-functions of ``(robot, q)``; all are vectorised over leading axes of ``q``.
+functions of ``(robot, q)``; all are vectorised over leading axes of ``q``. ``fk`` and
+``fk_frames`` run a numba kernel (`rpf._jit.fk_kernels`, one pass over N
+configurations, no temporaries); numpy when numba is not available.
 """
 
 from __future__ import annotations
