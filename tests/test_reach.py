@@ -287,3 +287,18 @@ def test_measures_equal_pinocchio_jacobian(rng):
     assert res.table.min_sigma_min[0] == pytest.approx(sv[:, -1].min(), rel=1e-9)
     assert res.table.mean_manipulability[0] == pytest.approx(
         np.abs(np.linalg.det(J)).mean(), rel=1e-9)
+
+
+def test_pickled_poses_solve_bit_identically(rng):
+    # arrays that reach a Dask worker are unpickled: their float64 dtype is an
+    # equal but distinct object, which once sent them down the numpy kernel
+    import pickle
+
+    robot = rpf.load_robot("abb_irb1400")
+    T = robot.fk(_in_limit_q(robot, rng, 200))
+    T2 = pickle.loads(pickle.dumps(T))
+    assert T2.dtype is not T.dtype
+    np.testing.assert_array_equal(rpf.ik.solve_batch(robot, T2).q,
+                                  rpf.ik.solve_batch(robot, T).q)
+    np.testing.assert_array_equal(rpf.ik.solve(robot, T2[0]).q,
+                                  rpf.ik.solve(robot, T[0]).q)

@@ -341,7 +341,10 @@ def one(P, T, refs):
     then checks it and runs the float kernel, which gives the same rows.
     ``refs``: the (theta1, theta2, theta4) references of `_refs`.
     """
-    if type(T) is not np.ndarray or T.dtype is not _FLOAT or T.shape != (4, 4):
+    # dtype equality, not only identity: arrays that travelled by pickle (Dask
+    # workers, multiprocessing) carry an equal but distinct float64 dtype object
+    if (type(T) is not np.ndarray or (T.dtype is not _FLOAT and T.dtype != _FLOAT)
+            or T.shape != (4, 4)):
         return None
     if not T.flags.carray:  # C-ordered, aligned and writeable
         T = np.array(T)  # one compiled signature: C-ordered, writeable
@@ -373,8 +376,8 @@ def batch(P, T, refs):
     a warning; they are solved again) or accepts them; the returned T holds
     the repaired poses.
     """
-    if (type(T) is not np.ndarray or T.dtype is not _FLOAT or T.ndim != 3
-            or T.shape[1:] != (4, 4)):
+    if (type(T) is not np.ndarray or (T.dtype is not _FLOAT and T.dtype != _FLOAT)
+            or T.ndim != 3 or T.shape[1:] != (4, 4)):
         return None
     _, C, default = _consts(P)
     if not T.flags.carray:  # C-ordered, aligned and writeable
