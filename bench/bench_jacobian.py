@@ -19,6 +19,7 @@ from rpf import workspace as ws
 
 N_CALLS = 2000
 REPEATS = 5
+RATIO_REPEATS = 21
 N_BATCH = 1000
 ENVELOPE_STEP_DEG = 0.5
 ENVELOPE_DELTA_M = 0.005
@@ -60,9 +61,16 @@ def main() -> None:
     print(f"{'method':48s} {'time [us]':>10s} {'/ Pinocchio':>12s}")
     for name, t in rows:
         print(f"{name:48s} {t * 1e6:10.2f} {t / t_pin:12.1f}")
-    ratio = rows[1][1] / t_pin
-    print(f"rpf.jacobian.jacobian / raw Pinocchio = {ratio:.2f} (target <= 2.0: "
-          f"{'ok' if ratio <= 2.0 else 'MISSED'})")
+    # the ratio of issue 14 from interleaved repeats (both see the same load)
+    a, b = np.inf, np.inf
+    for _ in range(RATIO_REPEATS):
+        a = min(a, best_s(lambda: jac.jacobian(robot, q, frame="local",
+                                               link="flange"), repeats=1))
+        b = min(b, best_s(lambda: pin.computeFrameJacobian(model, data, q, fid,
+                                                           pin.LOCAL), repeats=1))
+    print(f"rpf.jacobian.jacobian / raw Pinocchio = {a / b:.2f} ({a * 1e6:.2f} / "
+          f"{b * 1e6:.2f} us, best of {RATIO_REPEATS} interleaved; target <= 2.0: "
+          f"{'ok' if a / b <= 2.0 else 'MISSED'})")
     print(check)
     err = np.abs(jac.rpfjm(robot, Q) - jac.jacobian(robot, Q, frame="local",
                                                      link="flange")).max()

@@ -53,6 +53,7 @@ REFERENCE_FRAMES: dict[str, pin.ReferenceFrame] = {
 # Pinocchio reference frame
 _LAST: list = [lambda: None, None, None, None, None, None, None, None]
 _FLOAT = np.dtype(np.float64)
+_isfinite = math.isfinite
 _BY_KEY: dict[tuple, tuple] = {}  # (id(robot), frame, link) -> the same entries
 
 
@@ -98,9 +99,10 @@ def jacobian(robot, q, *, frame: str = "world", link: str = END_FRAME):
         entry = _BY_KEY.get((id(robot), frame, link))  # an earlier call's set-up
         if entry is not None and entry[0]() is robot:
             last[:] = entry
-    if (last[1] is frame and last[2] is link and last[0]() is robot
-            and type(q) is np.ndarray and q.shape == last[6] and q.dtype is _FLOAT
-            and math.isfinite(sum(q.tolist()))):
+        else:
+            last = None
+    if (last is not None and type(q) is np.ndarray and q.shape == last[6]
+            and q.dtype is _FLOAT and _isfinite(sum(q.tolist()))):
         # the hot path: the robot, frame and link of the previous call, one
         # float64 q; the checks are as cheap as they get
         return pin.computeFrameJacobian(last[3], last[4], q, last[5], last[7])
@@ -109,7 +111,7 @@ def jacobian(robot, q, *, frame: str = "world", link: str = END_FRAME):
     fid = end_frame_id(model, link)
     if isinstance(robot, Robot):
         key = (id(robot), frame, link)
-        last[:] = _BY_KEY[key] = (
+        _LAST[:] = _BY_KEY[key] = (
             weakref.ref(robot, lambda _, k=key, d=_BY_KEY: d.pop(k, None)), frame,
             link, model, data, fid, (model.nq,), ref)
     arr = np.asarray(q)
