@@ -186,16 +186,23 @@ def test_cli_help_works_gh10(name, capsys):
     assert status == 0 and "usage: rpf" in out and "Traceback" not in err
 
 
-@pytest.mark.parametrize("name", NAMES)
+RUNS_WITHOUT_ARGUMENTS = frozenset({"reproduce", "studio"})
+"""Sub-commands that need no argument and then do long work or serve: the
+no-argument call is not made for them (their --help and bad values are)."""
+
+
+def test_cli_only_known_commands_run_without_arguments_gh10():
+    free = {n for n in NAMES if not _has_required(SUBCOMMANDS[n])}
+    assert free - set(FAST_WITHOUT_ARGUMENTS) == RUNS_WITHOUT_ARGUMENTS
+
+
+@pytest.mark.parametrize("name", [n for n in NAMES if n not in RUNS_WITHOUT_ARGUMENTS])
 def test_cli_no_arguments_is_a_usage_error_gh10(name, capsys):
     sp = SUBCOMMANDS[name]
     if not _has_required(sp):
-        if name in FAST_WITHOUT_ARGUMENTS:
-            status, out, err = run([name], capsys)
-            assert status == 0 and out and "Traceback" not in err
-            return
-        pytest.skip(f"rpf {name} runs (long or serving) without arguments: nothing "
-                    "is required")
+        status, out, err = run([name], capsys)
+        assert status == 0 and out and "Traceback" not in err
+        return
     assert_error([name], capsys, (2,))
 
 
@@ -231,8 +238,12 @@ def test_cli_bad_value_of_each_kind_gh10(name, capsys):
                 argv = [name, *_replace_positional(base, sp, k, missing)]
                 assert_error(argv, capsys, (1, 2))
             checked += 1
-    if not checked:
-        pytest.skip(f"rpf {name} has no typed, choice or robot argument")
+    if not checked:  # only these take no typed, choice or robot argument at all
+        assert name in NO_CHECKABLE_ARGUMENTS, name
+
+
+NO_CHECKABLE_ARGUMENTS = frozenset({"reproduce", "robots"})
+"""Sub-commands without a typed, choice or robot argument to give a bad value."""
 
 
 def _rejects(kind, text: str) -> bool:
@@ -269,12 +280,21 @@ def _replace_positional(argv, sp, k, value):
     return argv
 
 
-@pytest.mark.parametrize("name", NAMES)
+WRITERS = sorted(n for n in NAMES if not _serves(SUBCOMMANDS[n])
+                 and any(_is_output(a) for a in SUBCOMMANDS[n]._actions))
+"""Sub-commands with an output-file option (serving ones excluded)."""
+
+
+def test_cli_every_file_writing_command_is_checked_gh10():
+    for name in ("urdf", "workspace", "simulate", "reproduce", "mjcf", "srdf",
+                 "import", "reach"):
+        assert name in WRITERS, name
+
+
+@pytest.mark.parametrize("name", WRITERS)
 def test_cli_unwritable_outputs_fail_fast_gh10(name, capsys, tmp_path):
     sp = SUBCOMMANDS[name]
     outputs = [a for a in sp._actions if _is_output(a)]
-    if _serves(sp) or not outputs:
-        pytest.skip(f"rpf {name} writes no output file")
     a_file = tmp_path / "a_file.txt"
     a_file.write_text("x")
     base = _required_argv(sp)
