@@ -358,12 +358,13 @@ def solve(robot: Robot, T, config=None, q_seed=None) -> IKSolutions:
         q, valid, sing = (v[0] for v in polish_rows(
             P, np.asarray(T, dtype=float)[None], q[None], valid, sing))
         valid, sing = valid.tolist(), sing.tolist()
-    valid, sing, cfg = _bool_row(valid), _bool_row(sing), BRANCHES.copy()
+    # read-only shared rows and the read-only BRANCHES: nothing to copy
+    valid, sing, cfg = _bool_row(valid), _bool_row(sing), BRANCHES
     if config is not None:
         i = _branch_index(config)
         row = slice(i, i + 1)
         q, valid, sing, cfg = q[row], valid[row], sing[row], cfg[row]
-    return IKSolutions(q, valid, cfg, sing, P.polish is not None)
+    return IKSolutions._trusted(q, valid, cfg, sing, P.polish is not None)
 
 
 def solve_batch(robot: Robot, T, q_seed=None) -> IKSolutions:

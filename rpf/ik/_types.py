@@ -126,6 +126,21 @@ class IKSolutions:
         for name in ("q", "valid", "config", "wrist_singular"):
             getattr(self, name).setflags(write=False)
 
+    @classmethod
+    def _trusted(cls, q, valid, config, wrist_singular, polished=False):
+        """Build a result from arrays the kernels made (the single-pose hot path).
+
+        ``q`` is fresh and made read-only here; ``valid``, ``config`` and
+        ``wrist_singular`` must already be read-only (shared rows of the
+        kernels, ``BRANCHES``). Skips the dataclass machinery, which costs more
+        than the compiled IK itself for one pose.
+        """
+        self = object.__new__(cls)
+        q.setflags(write=False)
+        self.__dict__.update(q=q, valid=valid, config=config,
+                             wrist_singular=wrist_singular, polished=polished)
+        return self
+
     @property
     def n_valid(self) -> np.ndarray:
         """Number of existing branches (per pose for a batch)."""
