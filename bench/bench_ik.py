@@ -139,7 +139,14 @@ def main() -> None:
             path = fh.name
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            chain = ikpy.chain.Chain.from_urdf_file(path, base_elements=["world"])
+            # name the whole chain to tool0: at each moving body ikpy would
+            # otherwise follow its first child, the fixed D-H frame link{i}
+            elements = ["world", "base_joint", "base_link"]
+            for i in range(1, robot.n + 1):
+                elements += [f"joint{i}", f"body{i}"]
+            elements += [f"link{robot.n}_frame", f"link{robot.n}", "flange_joint",
+                         "flange", "tool0_joint", "tool0"]
+            chain = ikpy.chain.Chain.from_urdf_file(path, base_elements=elements)
         os.unlink(path)
         active = [i for i, link in enumerate(chain.links)
                   if link.joint_type == "revolute"]
