@@ -419,4 +419,6 @@ def solve_batch(robot: Robot, T, q_seed=None) -> IKSolutions:
                 q[i], valid[i], sing[i] = _settle(P, q[i], valid[i], sing[i])
     if P.polish is not None:
         q, valid, sing = polish_rows(P, T, q, valid, sing)
-    return IKSolutions(q, valid, BRANCHES.copy(), sing, P.polish is not None)
+    valid.setflags(write=False)
+    sing.setflags(write=False)
+    return IKSolutions._trusted(q, valid, BRANCHES, sing, P.polish is not None)
