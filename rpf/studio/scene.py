@@ -9,6 +9,7 @@ here only, and this module is imported only when the studio starts.
 from __future__ import annotations
 
 import io
+import warnings
 
 import numpy as np
 
@@ -27,6 +28,8 @@ STATUS_COLORS: dict[str, tuple[int, int, int]] = {
 ENVELOPE_COLOR: tuple[int, int, int] = (60, 120, 220)
 SECTION_COLOR: tuple[int, int, int] = (230, 150, 20)
 ENVELOPE_OPACITY: float = 0.25
+ALREADY_REMOVED: str = "Attempted to remove already removed node"
+"""Start of viser's warning for a node removed twice (see `Scene.set_robot`)."""
 
 
 def _wxyz(R: np.ndarray) -> np.ndarray:
@@ -62,9 +65,13 @@ class Scene:
         """Draw a new robot, removing the previous one's nodes."""
         from viser.extras import ViserUrdf
 
-        for node in (self.arm, *self.ghosts):
-            if node is not None:
-                node.remove()
+        with warnings.catch_warnings():
+            # ViserUrdf.remove() also removes the nested frames its parent frames
+            # already took along (viser 1.1 warns for each): nothing is left over
+            warnings.filterwarnings("ignore", ALREADY_REMOVED, UserWarning)
+            for node in (self.arm, *self.ghosts):
+                if node is not None:
+                    node.remove()
         for lab in self.ghost_labels:
             lab.remove()
         self.ghosts, self.ghost_labels = [], []
