@@ -302,3 +302,29 @@ def test_pickled_poses_solve_bit_identically(rng):
                                   rpf.ik.solve_batch(robot, T).q)
     np.testing.assert_array_equal(rpf.ik.solve(robot, T2[0]).q,
                                   rpf.ik.solve(robot, T[0]).q)
+
+
+def test_plots_of_a_study(rng, grid):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    robot = rpf.load_robot("abb_irb1400")
+    q = _in_limit_q(robot, rng, 20)
+    targets = grid[2] @ robot.fk(q)
+    targets[0, 0, 3] += 10.0  # one unreachable target everywhere
+    res = reach.study(["abb_irb1400"], targets, grid)
+    ax = rpf.plot.plot_reach_map(res)
+    assert ax.get_xlabel() == "base x [mm]"
+    mesh = ax.collections[0].get_array()
+    assert np.nanmax(mesh) == pytest.approx(res.table.reach_fraction.max())
+    ax = rpf.plot.plot_reach_best(res)
+    best = res.best().iloc[0]
+    assert f"placement {int(best.placement)}" in ax.get_title()
+    # the reached targets (green) and the unreachable one (red x) are both drawn
+    sizes = [len(c.get_offsets()) for c in ax.collections]
+    assert int(best.n_reached) in sizes and 20 - int(best.n_reached) in sizes
+    plt.close("all")
+    with pytest.raises(ValueError, match="not in the study"):
+        rpf.plot.plot_reach_map(res, robot="puma560")
