@@ -32,6 +32,7 @@ LAYERS = {
     "workspace": 2,
     "dynamics": 3,
     "motor": 3,
+    "motor_thesis": 3,
     "control": 3,
     "redundant": 3,
     "sim": 4,
