@@ -1,16 +1,29 @@
-"""Timing helper shared by the benchmark scripts (imported from the script folder)."""
+"""Timing helpers shared by the benchmark scripts (imported from the script folder)."""
 
 from __future__ import annotations
 
 import time
 
 
-def best_per_call(fn, n: int, repeats: int) -> float:
-    """Best over ``repeats`` runs of the mean wall time [s] of ``n`` calls of ``fn``."""
+def best_time(fn, repeats: int, clock=time.perf_counter) -> float:
+    """Best time [s] of one call of ``fn`` over ``repeats`` runs.
+
+    ``clock`` is ``time.perf_counter`` (wall time) or ``time.process_time`` (this
+    process's CPU time, which other jobs on a shared machine inflate less).
+    """
     best = float("inf")
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
+        fn()
+        best = min(best, clock() - t0)
+    return best
+
+
+def best_per_call(fn, n: int, repeats: int) -> float:
+    """Best over ``repeats`` runs of the mean wall time [s] of ``n`` calls of ``fn``."""
+
+    def calls():
         for _ in range(n):
             fn()
-        best = min(best, (time.perf_counter() - t0) / n)
-    return best
+
+    return best_time(calls, repeats) / n

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import os
 import tempfile
-import time
 import warnings
 
+import _timing
 import numpy as np
 
 import rpf
@@ -31,12 +31,7 @@ RTB_CONFIGS = ("lun", "lud", "lfn", "lfd", "run", "rud", "rfn", "rfd")
 
 def best_time(fn, repeats=REPEATS) -> float:
     """Best wall time [s] of ``fn()`` over ``repeats`` runs."""
-    best = np.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return _timing.best_time(fn, repeats)
 
 
 def rpf_from_rtb(dh_robot) -> rpf.Robot:

@@ -26,6 +26,7 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+from _timing import best_time
 
 import rpf
 from rpf._data_paths import data_dir
@@ -154,12 +155,7 @@ def compare_sets(q_rpf, valid, q_cpp):
 def best(fn, repeats=REPEATS) -> float:
     """Best CPU time [s] of ``fn()`` (this process only, like the C++ "cpu best",
     so that the other jobs of a shared machine inflate it less)."""
-    t = np.inf
-    for _ in range(repeats):
-        t0 = time.process_time()
-        fn()
-        t = min(t, time.process_time() - t0)
-    return t
+    return best_time(fn, repeats, clock=time.process_time)
 
 
 def main() -> int:

@@ -10,9 +10,9 @@ measures, ``measures=False`` here, about double the cost when on).
 from __future__ import annotations
 
 import os
-import time
 
 import numpy as np
+from _timing import best_time
 
 import rpf
 from rpf import reach
@@ -35,12 +35,7 @@ def _inputs():
 
 def _rate(fn) -> float:
     calls = len(ROBOTS) * N_TARGETS * N_PLACEMENTS
-    best = float("inf")
-    for _ in range(REPEATS):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return calls / best
+    return calls / best_time(fn, REPEATS)
 
 
 def main() -> None:
