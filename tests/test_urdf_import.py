@@ -124,15 +124,12 @@ def test_from_urdf_lbr_iiwa_is_non_rpf_with_reason(rng):
         np.testing.assert_allclose(T_pin, robot.fk(q), atol=1e-6)
 
 
-def test_from_urdf_kr16_dynamics_equal_pinocchio_on_original(rng):
-    path = DATA / "urdf" / "kr16_2.urdf"
-    res = import_urdf(path)
+def _assert_dynamics_equal_pinocchio(res, model, data, rng, n_states):
+    """rpf's M and tau of the imported robot equal Pinocchio on the original file."""
     robot = res.robot
-    assert robot.inertials is not None
-    model, data = _pin_model(path)
-    for _ in range(10):
+    for _ in range(n_states):
         q = rng.uniform(robot.lower, robot.upper)
-        qd, qdd = rng.normal(0.0, 1.0, (2, 6))
+        qd, qdd = rng.normal(0.0, 1.0, (2, robot.n))
         qp = _pin_q(model, res.joints, q)
         M_pin = pin.crba(model, data, qp)
         M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
@@ -141,6 +138,15 @@ def test_from_urdf_kr16_dynamics_equal_pinocchio_on_original(rng):
         tau = rpf.dynamics.inverse_dynamics(robot, q, qd, qdd)
         assert np.abs(M - M_pin).max() <= RTOL_DYN * np.abs(M_pin).max()
         assert np.abs(tau - tau_pin).max() <= RTOL_DYN * np.abs(tau_pin).max()
+
+
+def test_from_urdf_kr16_dynamics_equal_pinocchio_on_original(rng):
+    path = DATA / "urdf" / "kr16_2.urdf"
+    res = import_urdf(path)
+    robot = res.robot
+    assert robot.inertials is not None
+    model, data = _pin_model(path)
+    _assert_dynamics_equal_pinocchio(res, model, data, rng, 10)
 
 
 def test_from_urdf_text_equals_path():
@@ -188,17 +194,7 @@ def test_from_urdf_fixed_children_inertials_merged_like_pinocchio(rng):
     model = pin.buildModelFromXML(text)
     data = model.createData()
     assert robot.inertials[1].mass == pytest.approx(9.5)
-    for _ in range(5):
-        q = rng.uniform(robot.lower, robot.upper)
-        qd, qdd = rng.normal(0.0, 1.0, (2, 6))
-        qp = _pin_q(model, res.joints, q)
-        M_pin = pin.crba(model, data, qp)
-        M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
-        tau_pin = pin.rnea(model, data, qp, qd, qdd)
-        M = rpf.dynamics.mass_matrix(robot, q)
-        tau = rpf.dynamics.inverse_dynamics(robot, q, qd, qdd)
-        assert np.abs(M - M_pin).max() <= RTOL_DYN * np.abs(M_pin).max()
-        assert np.abs(tau - tau_pin).max() <= RTOL_DYN * np.abs(tau_pin).max()
+    _assert_dynamics_equal_pinocchio(res, model, data, rng, 5)
 
 
 def test_from_urdf_xacro_expansion_fk_equals_pinocchio(rng):
