@@ -38,12 +38,17 @@ pybind11:
   where numba is missing or a kernel fails to compile, rpf warns once
   (`JITFallbackWarning`) and runs the numpy code; `RPF_NO_JIT=1` turns the kernels off.
 
-The IK is where the C++ peer stays ahead (`bench_ik_cpp.py`): opw_kinematics shares
-trigonometry between the eight branches (12 sin/cos per pose), while rpf's kernel keeps
-the equations of `rpf/ik/_steps.py` (28 sin/cos and CPython's correctly rounded
-`hypot`) so that its rows equal those of the float kernel to the last bit. Closing that
-gap means changing the equations, which a C++ kernel would need just the same. The
-tables below give the measured ratios, the cold compile and the warm start-up times.
+How the IK kernel got ahead of the C++ peer (`bench_ik_cpp.py`): its steps
+(`rpf/ik/_steps.py`, shared with the float and numpy kernels) take every cosine and
+sine they need from the atan2 arguments instead of evaluating `cos` and `sin` of the
+computed angles, so no angle feeds a later step; the twenty atan2 of a pose then run
+after all other numbers, in one loop that LLVM vectorises, with the branch-free
+arctangent of `rpf/ik/_atan2.py` (fdlibm's method, within one ulp of the C
+library's, IEEE operations only, so the compiled, float and numpy kernels still agree
+to the last bit). The compiled function reads its constants from one array itself
+(an array handed to a compiled helper costs an atomic reference count per call). The
+price is a longer cold compile of that one function (table below). The tables give
+the measured ratios, the cold compile and the warm start-up times.
 """
 
 

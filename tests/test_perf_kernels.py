@@ -9,7 +9,6 @@ the D-H product, and the JIT machinery falls back to numpy with a warning.
 
 from __future__ import annotations
 
-import math
 import os
 import shutil
 import stat
@@ -157,24 +156,6 @@ def test_ik_kernel_general_base_tool(K, rng):
     for i, Ti in enumerate(robot.fk(Q)):
         ref = _closed._solve_rows(P, _frame0_sums(P, Ti), refs)
         assert _same((sb.q[i], sb.valid[i], sb.wrist_singular[i]), ref), i
-
-
-def test_hypot_is_cpython_hypot(rng):
-    import numba as nb
-
-    from rpf._jit._fp import hypot as _hypot
-
-    @nb.njit
-    def many(x, y, out):
-        for i in range(x.shape[0]):
-            out[i] = _hypot(x[i], y[i])
-
-    x = rng.normal(size=20000) * rng.choice([1e-200, 1e-12, 1.0, 1e3, 1e200], 20000)
-    y = rng.normal(size=20000) * rng.choice([0.0, 1e-9, 1.0, 10.0], 20000)
-    out = np.empty_like(x)
-    many(x, y, out)
-    np.testing.assert_array_equal(out, [math.hypot(a, b) for a, b in zip(x, y,
-                                                                       strict=True)])
 
 
 def test_ik_borderline_and_bad_poses(rng):

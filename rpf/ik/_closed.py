@@ -63,17 +63,17 @@ def _theta_branches(P: _Params, T06: np.ndarray, refs):
     n, a, p = ([T06[:, i, j : j + 1] for i in range(3)] for j in (0, 2, 3))
     px, py, pz = wrist_centre(P, n, a, p)
     th1_ref, th2_ref, th4_ref = (np.reshape(v, (-1, 1)) for v in refs)
-    th1, c1, s1, x, y, acos_c, sin_c, u, valid, r, edge = arm(
+    th1, c1, s1, x, y, acos_c, cos_c, sin_c, u, n2, valid, r, edge = arm(
         P, px, py, pz, _A2, th1_ref, NUMPY)
     r, edge = np.broadcast_to(r, th1.shape), np.broadcast_to(edge, th1.shape)
     ha, ca, K1_az = in_frame1(P, c1, s1, a)
     hn, cn, K1_nz = in_frame1(P, c1, s1, n)
     # expand (N, 2) -> (N, 4) in the order (A, E) of BRANCHES[:4]
-    th1, x, acos_c, sin_c, u, ha, ca, hn, cn, valid, r, edge = (
-        v[:, _IDX4]
-        for v in (th1, x, acos_c, sin_c, u, ha, ca, hn, cn, valid, r, edge))
+    th1, x, acos_c, cos_c, sin_c, u, n2, ha, ca, hn, cn, valid, r, edge = (
+        v[:, _IDX4] for v in (th1, x, acos_c, cos_c, sin_c, u, n2, ha, ca, hn, cn,
+                              valid, r, edge))
     th2, th3, th4, th5, th6, sing, w_pos, check, near = branch(
-        P, x, y, acos_c, sin_c, u, _AE4, (ha, ca, K1_az), (hn, cn, K1_nz),
+        P, x, y, acos_c, cos_c, sin_c, u, n2, _AE4, (ha, ca, K1_az), (hn, cn, K1_nz),
         (th2_ref, th4_ref), NUMPY)
     base = np.stack([th1, th2, th3, th4, th5, th6], axis=-1)
     other = np.stack([th1, th2, th3, *twin(th4, th5, th6)], axis=-1)
@@ -123,7 +123,7 @@ def _theta_rows(P: _Params, T06, refs: tuple[float, float, float]):
     ops = MATH
     theta1_ref, refs24 = refs[0], refs[1:]
     for row, A in _ARM_ROWS:
-        th1, c1, s1, x, y, acos_c, sin_c, u, reach, r, _ = arm(
+        th1, c1, s1, x, y, acos_c, cos_c, sin_c, u, n2, reach, r, _ = arm(
             P, px, py, pz, A, theta1_ref, ops)
         if not reach:
             continue
@@ -131,7 +131,7 @@ def _theta_rows(P: _Params, T06, refs: tuple[float, float, float]):
         a_1, n_1 = in_frame1(P, c1, s1, a), in_frame1(P, c1, s1, n)
         for i, AE in ((row, A), (row + 1, -A)):
             th2, th3, th4, th5, th6, sg, w_pos, chk, _ = branch(
-                P, x, y, acos_c, sin_c, u, AE, a_1, n_1, refs24, ops)
+                P, x, y, acos_c, cos_c, sin_c, u, n2, AE, a_1, n_1, refs24, ops)
             check = check or chk
             j, k = (6 * i, 6 * i + 24) if w_pos else (6 * i + 24, 6 * i)
             theta[j : j + 6] = th1, th2, th3, th4, th5, th6

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -62,12 +63,15 @@ class _Params:
     D: float  # d2 + K2 d3, the wrist's distance from the x1 y1 plane (Eq. 12)
     rho: float  # sqrt(a3^2 + d4^2)
     gamma: float  # atan2(K3 d4, a3)
+    cos_gamma: float  # cos(gamma)
+    sin_gamma: float  # sin(gamma)
     D2: float  # D * D
     absD: float  # |D|
     K1D: float  # K1 * D
     a2_sq: float  # a2 * a2
     rho_sq: float  # rho * rho
     two_a2_rho: float  # 2 a2 rho
+    inv_two_a2_rho: float  # 1 / (2 a2 rho)
     neg_K2_rho: float  # -K2 * rho
     k23: float  # K2 * K3
     K1_k23: float  # K1 * (K2 K3)
@@ -156,12 +160,14 @@ def _build(robot: Robot, K: tuple[float, ...], polish: Robot | None) -> _Params:
     sign = np.array(robot.joint_sign)
     q_batch = QConstants(offset, sign, np.pi, 1.0 / (2.0 * np.pi), 2.0 * np.pi)
     q_single = QConstants(*(np.full((8, 6), v) for v in q_batch))
+    gamma = float(np.arctan2(K3 * d[3], a[2]))
     P = _Params(
         K=K, K1=K1, K2=K2, K4=K4, K5=K5, K6=K6,
         a1=a[0], a2=a[1], a6=a[5], d1=d[0], D=D, rho=rho,
-        gamma=float(np.arctan2(K3 * d[3], a[2])),
+        gamma=gamma, cos_gamma=math.cos(gamma), sin_gamma=math.sin(gamma),
         D2=D * D, absD=abs(D), K1D=K1 * D, a2_sq=a[1] * a[1], rho_sq=rho * rho,
-        two_a2_rho=2.0 * a[1] * rho, neg_K2_rho=-K2 * rho,
+        two_a2_rho=2.0 * a[1] * rho, inv_two_a2_rho=1.0 / (2.0 * a[1] * rho),
+        neg_K2_rho=-K2 * rho,
         k23=k23, K1_k23=K1 * k23, K6_d6=K6 * d[5],
         neg_K4K5=-K4 * K5, K4K5=K4 * K5, K5K6=K5 * K6,
         offset=offset, sign=sign,
