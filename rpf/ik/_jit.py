@@ -89,6 +89,31 @@ def pack(P) -> np.ndarray:
     return C
 
 
+@nb.njit(**_OPTS)
+def frame0_many(C, T, F):
+    """F[k] <- base^-1 @ T[k] @ tool^-1 of the inverses in C (4 x 4 products with
+    their sums in index order, as the tests' reference; an identity base or
+    tool is skipped). Compiled only for robots with a base or a tool."""
+    for k in range(T.shape[0]):
+        for r in range(4):
+            for c in range(4):
+                F[k, r, c] = T[k, r, c]
+        if C[HAS_BASE] != 0.0:
+            for c in range(4):
+                t0, t1, t2, t3 = F[k, 0, c], F[k, 1, c], F[k, 2, c], F[k, 3, c]
+                for r in range(4):
+                    m = BASE_INV + 4 * r
+                    F[k, r, c] = (C[m] * t0 + C[m + 1] * t1 + C[m + 2] * t2
+                                  + C[m + 3] * t3)
+        if C[HAS_TOOL] != 0.0:
+            for r in range(4):
+                t0, t1, t2, t3 = F[k, r, 0], F[k, r, 1], F[k, r, 2], F[k, r, 3]
+                for c in range(4):
+                    m = TOOL_INV + c
+                    F[k, r, c] = (t0 * C[m] + t1 * C[m + 4] + t2 * C[m + 8]
+                                  + t3 * C[m + 12])
+
+
 # Layout of the per-pose scratch: the 20 atan2 of a pose, their arguments first
 # (index 0, 1: theta1 of A = +1, -1; 2, 3: acos C; 4 + 4 b ...: theta2, theta4,
 # theta5, theta6 of branch b = 2 h + e, h = 0 for A = +1, e = 0 for E = A), and
@@ -97,8 +122,11 @@ _N_ATAN = 20
 
 
 @nb.njit(**_OPTS)
-def solve_many(C, T, refs, q, valid, sing, flags):
+def solve_many(C, T, F, refs, q, valid, sing, flags):
     """All eight branches of N poses T (N, 4, 4) of the robot's end frame.
+
+    F: the poses in D-H frame 0 (`frame0_many`; T itself for a robot without
+    base and tool); T is only checked.
 
     ``refs`` (N, 3) or (1, 3): theta1, theta2, theta4 references; outputs
     q (N, 8, 6), valid, sing (N, 8) and flags (N,) are filled in place: bit 0
@@ -118,39 +146,15 @@ def solve_many(C, T, refs, q, valid, sing, flags):
     arm_ok = np.empty(2, dtype=np.bool_)
     arm_free = np.empty(2, dtype=np.bool_)
     bflag = np.empty((4, 5), dtype=np.bool_)  # elbow free, singular, up, W+, check
-    framed = C[HAS_BASE] != 0.0 or C[HAS_TOOL] != 0.0
-    M = np.empty((4, 4))
     th = np.empty(6)
     pi, two_pi, inv_two_pi = C[PI], C[TWO_PI], C[INV_TWO_PI]
     one = refs.shape[0] == 1
     for k in range(T.shape[0]):
         kr = 0 if one else k
         ref1, ref2, ref4 = refs[kr, 0], refs[kr, 1], refs[kr, 2]
-        if framed:  # base^-1 @ T[k] @ tool^-1: sums in index order, as the tests'
-            for rr_ in range(4):
-                for cc in range(4):
-                    M[rr_, cc] = T[k, rr_, cc]
-            if C[HAS_BASE] != 0.0:
-                for cc in range(4):
-                    t0, t1, t2, t3 = M[0, cc], M[1, cc], M[2, cc], M[3, cc]
-                    for rr_ in range(4):
-                        m = BASE_INV + 4 * rr_
-                        M[rr_, cc] = (C[m] * t0 + C[m + 1] * t1 + C[m + 2] * t2
-                                      + C[m + 3] * t3)
-            if C[HAS_TOOL] != 0.0:
-                for rr_ in range(4):
-                    t0, t1, t2, t3 = M[rr_, 0], M[rr_, 1], M[rr_, 2], M[rr_, 3]
-                    for cc in range(4):
-                        m = TOOL_INV + cc
-                        M[rr_, cc] = (t0 * C[m] + t1 * C[m + 4] + t2 * C[m + 8]
-                                      + t3 * C[m + 12])
-            n0, n1, n2 = M[0, 0], M[1, 0], M[2, 0]
-            a0, a1, a2 = M[0, 2], M[1, 2], M[2, 2]
-            p0, p1, p2 = M[0, 3], M[1, 3], M[2, 3]
-        else:
-            n0, n1, n2 = T[k, 0, 0], T[k, 1, 0], T[k, 2, 0]
-            a0, a1, a2 = T[k, 0, 2], T[k, 1, 2], T[k, 2, 2]
-            p0, p1, p2 = T[k, 0, 3], T[k, 1, 3], T[k, 2, 3]
+        n0, n1, n2 = F[k, 0, 0], F[k, 1, 0], F[k, 2, 0]
+        a0, a1, a2 = F[k, 0, 2], F[k, 1, 2], F[k, 2, 2]
+        p0, p1, p2 = F[k, 0, 3], F[k, 1, 3], F[k, 2, 3]
         # wrist centre (`_steps.wrist_centre`)
         px = p0 - C[A6] * n0 - C[K6_D6] * a0
         py = p1 - C[A6] * n1 - C[K6_D6] * a1
@@ -322,8 +326,9 @@ def solve_many(C, T, refs, q, valid, sing, flags):
 
 
 @nb.njit(**_OPTS)
-def solve_one(C, T, q):
-    """One pose T (4, 4) into q (8, 6), references from C; returns -1 when T is
+def solve_one(C, T, F, q):
+    """One pose T (4, 4) (F: in frame 0, as for `solve_many`) into q (8, 6),
+    references from C; returns -1 when T is
     not clearly a pose (its rows are then not used) or C is not `pack`'s size,
     else ``check + 2 valid_mask + 512 sing_mask`` (bit i of a mask is row i)."""
     valid = np.empty((1, 8), dtype=np.bool_)
@@ -334,8 +339,8 @@ def solve_one(C, T, q):
         return -1
     for j in range(3):
         refs[0, j] = C[REFS + j]
-    if not solve_many(C, T.reshape((1, 4, 4)), refs, q.reshape((1, 8, 6)), valid,
-                      sing, flags) or flags[0] > 1:
+    if not solve_many(C, T.reshape((1, 4, 4)), F.reshape((1, 4, 4)), refs,
+                      q.reshape((1, 8, 6)), valid, sing, flags) or flags[0] > 1:
         return -1
     out = int(flags[0])
     for i in range(8):
@@ -375,8 +380,18 @@ def _consts(P) -> tuple:
         if len(_CONSTS) >= _MAX_CACHED:  # robots come and go: stay bounded
             _CONSTS.clear()
         C = pack(P)
-        entry = _CONSTS[id(P)] = (P, C, C[None, REFS:SIZE].copy())
+        framed = P.base_inv is not None or P.tool_inv is not None
+        entry = _CONSTS[id(P)] = (P, C, C[None, REFS:SIZE].copy(), framed)
     return entry
+
+
+def _frame0(C, T, framed):
+    """T (N, 4, 4) in D-H frame 0 (`frame0_many`), T itself without base and tool."""
+    if not framed:
+        return T
+    F = np.empty_like(T)
+    frame0_many(C, T, F)
+    return F
 
 
 def one(P, T, refs):
@@ -393,13 +408,13 @@ def one(P, T, refs):
         return None
     if not T.flags.carray:  # C-ordered, aligned and writeable
         T = np.array(T)  # one compiled signature: C-ordered, writeable
-    C = _consts(P)[1]
+    _, C, _, framed = _consts(P)
     if not (refs[0] is P.offset1 and refs[1] is P.offset2 and refs[2] is P.offset4):
         C = C.copy()
         C[REFS:SIZE] = refs
     q = np.empty((8, 6))
     try:
-        code = solve_one(C, T, q)
+        code = solve_one(C, T, _frame0(C, T[None], True)[0] if framed else T, q)
     except _COMPILE_ERRORS as exc:  # compiled on the first call: fall back
         return _give_up(exc)
     if code < 0:
@@ -424,7 +439,7 @@ def batch(P, T, refs):
     if (type(T) is not np.ndarray or (T.dtype is not _FLOAT and T.dtype != _FLOAT)
             or T.ndim != 3 or T.shape[1:] != (4, 4)):
         return None
-    _, C, default = _consts(P)
+    _, C, default, framed = _consts(P)
     if not T.flags.carray:  # C-ordered, aligned and writeable
         T = np.array(T)  # one compiled signature: C-ordered, writeable
     N = T.shape[0]
@@ -439,7 +454,7 @@ def batch(P, T, refs):
     sing = np.empty((N, 8), dtype=bool)
     flags = np.empty(N, dtype=np.int8)
     try:
-        done = solve_many(C, T, r, q, valid, sing, flags)
+        done = solve_many(C, T, _frame0(C, T, framed), r, q, valid, sing, flags)
     except _COMPILE_ERRORS as exc:  # compiled on the first call: fall back
         return _give_up(exc)
     if not done:  # a constant array of another layout: the numpy kernel runs
@@ -450,7 +465,8 @@ def batch(P, T, refs):
             fixed = np.ascontiguousarray(tf.repair_pose(T[bad], "T"))
             sub = [np.empty((len(bad),) + a.shape[1:], a.dtype)
                    for a in (q, valid, sing, flags)]
-            solve_many(C, fixed, r if r is default else r[bad], *sub)
+            solve_many(C, fixed, _frame0(C, fixed, framed),
+                       r if r is default else r[bad], *sub)
             q[bad], valid[bad], sing[bad], flags[bad] = sub
             flags[bad] &= 1
             T = T.copy()
