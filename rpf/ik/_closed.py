@@ -324,10 +324,12 @@ def solve(robot: Robot, T, config=None, q_seed=None) -> IKSolutions:
 
     Notes
     -----
-    Runs the steps of `rpf.ik._steps` on Python floats (the same equations as
-    `solve_batch`): the same ``valid`` and ``wrist_singular``, and ``q`` equal
-    to round-off (within 1e-12 rad; ulp differences of atan2/acos between
-    `math` and numpy, amplified near the elbow and wrist limits).
+    Runs the compiled kernel of `rpf.ik._jit`, as `solve_batch` does, so row i
+    of ``solve_batch(robot, Ts)`` equals ``solve(robot, Ts[i])`` to the last bit;
+    without numba the steps of `rpf.ik._steps` run on Python floats (the same
+    IEEE operations: the same ``valid``, ``wrist_singular`` and ``q``, except
+    where numpy's and `math`'s ``cos`` of a degenerate joint's reference differ
+    in the last bit).
 
     Examples
     --------
