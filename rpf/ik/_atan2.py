@@ -52,6 +52,17 @@ CONSTANTS: tuple[float, ...] = ATAN_POLY + ATAN_HALF + ATAN_ONE + HALF_PI + PI
 _A = ATAN_POLY
 
 
+def _reduced(s, hi, lo):
+    """``hi + lo + atan(s)`` for ``|s| <= 7/16`` (floats or arrays alike): the
+    polynomial in its odd and even halves, the low part added before s."""
+    z = s * s
+    w = z * z
+    s1 = z * (_A[0] + w * (_A[2] + w * (_A[4] + w * (_A[6] + w * (_A[8]
+                                                                + w * _A[10])))))
+    s2 = w * (_A[1] + w * (_A[3] + w * (_A[5] + w * (_A[7] + w * _A[9]))))
+    return hi - ((s * (s1 + s2) - lo) - s)
+
+
 def atan2_float(y: float, x: float) -> float:
     """``atan2(y, x)`` of two Python floats (see the module notes)."""
     ax, ay = abs(x), abs(y)
@@ -64,12 +75,7 @@ def atan2_float(y: float, x: float) -> float:
     else:
         n, d, hi, lo = num - den, num + den, ATAN_ONE[0], ATAN_ONE[1]
     s = n / d if d != 0.0 else 0.0  # d = 0 only at x = y = 0; NaN stays NaN
-    z = s * s
-    w = z * z
-    s1 = z * (_A[0] + w * (_A[2] + w * (_A[4] + w * (_A[6] + w * (_A[8]
-                                                                + w * _A[10])))))
-    s2 = w * (_A[1] + w * (_A[3] + w * (_A[5] + w * (_A[7] + w * _A[9]))))
-    r = hi - ((s * (s1 + s2) - lo) - s)
+    r = _reduced(s, hi, lo)
     if swap:
         r = (HALF_PI[0] - r) + HALF_PI[1]
     if math.copysign(1.0, x) < 0.0:
@@ -90,12 +96,7 @@ def atan2_array(y, x):
     lo = np.where(low, 0.0, np.where(mid, ATAN_HALF[1], ATAN_ONE[1]))
     with np.errstate(divide="ignore", invalid="ignore"):
         s = np.where(d != 0.0, n / d, 0.0)
-    z = s * s
-    w = z * z
-    s1 = z * (_A[0] + w * (_A[2] + w * (_A[4] + w * (_A[6] + w * (_A[8]
-                                                                + w * _A[10])))))
-    s2 = w * (_A[1] + w * (_A[3] + w * (_A[5] + w * (_A[7] + w * _A[9]))))
-    r = hi - ((s * (s1 + s2) - lo) - s)
+    r = _reduced(s, hi, lo)
     r = np.where(swap, (HALF_PI[0] - r) + HALF_PI[1], r)
     r = np.where(np.signbit(x), (PI[0] - r) + PI[1], r)
     return np.copysign(r, y)
