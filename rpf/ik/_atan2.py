@@ -1,13 +1,14 @@
-"""The two-argument arctangent of rpf's closed-form IK kernels (layer 0 helper).
+"""The two-argument arctangent of rpf's closed-form IK kernels.
 
 One algorithm in two forms, `atan2_float` for Python floats and `atan2_array`
 for numpy arrays, with the same IEEE operations in the same order (no ``fma``,
-no library call), so that they and the numba kernel (`rpf.ik._jit._atan2`,
-which reads the constants below from the kernel's constant array) agree to the
-last bit. The C library's ``atan2`` is as accurate, but its last bit differs
-between libm, numpy's SIMD loops and numba, and it costs 19 ns per call on
-random arguments where this branch-free form costs a few: the IK evaluates
-twenty per pose.
+no library call), so that they and the numba kernel (the atan2 loop of
+`rpf.ik._jit.solve_many`, which reads the constants below from the kernel's
+constant array) agree to the last bit. The C library's ``atan2`` is as
+accurate, but its last bit differs between libm, numpy's SIMD loops and numba,
+and its branches cost 19 ns per call on random arguments (a numba loop on the
+benchmark machine); this form has none, so the kernel's loop over the twenty
+atan2 of a pose vectorises (bench/bench_ik_cpp.py times the whole kernel).
 
 Method (that of fdlibm's ``s_atan.c``, Sun Microsystems 1993, restricted to
 [0, 1]): with ``num = min(|x|, |y|)`` and ``den = max(|x|, |y|)``, t = num /
