@@ -94,7 +94,8 @@ def pack(P) -> np.ndarray:
 def frame0_many(C, T, F):
     """F[k] <- base^-1 @ T[k] @ tool^-1 of the inverses in C (4 x 4 products with
     their sums in index order, as the tests' reference; an identity base or
-    tool is skipped). Compiled only for robots with a base or a tool."""
+    tool is skipped). Compiled with `solve_one`, which calls it, and on the
+    first `solve_batch` of a robot with a base or a tool."""
     for k in range(T.shape[0]):
         for r in range(4):
             for c in range(4):
