@@ -115,6 +115,23 @@ def rel(a, b) -> float:
     return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
 
 
+def compare_dynamics(robot, s, k, M, tau, dM, dtau):
+    """Append the relative errors of a client's M and tau at sample k of s to
+    dM and dtau; returns the reference torque."""
+    M_ref, tau_ref = reference_dynamics(robot, s.q[k], s.qd[k], s.qdd[k])
+    dM.append(rel(M, M_ref))
+    dtau.append(rel(tau, tau_ref))
+    return tau_ref
+
+
+def finish(res, fk, dM, dtau):
+    """res with its worst FK, mass-matrix and torque differences (NaN: none)."""
+    res.fk = max(fk)
+    res.mass_matrix = max(dM, default=np.nan)
+    res.torque = max(dtau, default=np.nan)
+    return res
+
+
 def coupling(robot) -> np.ndarray:
     """q_full = G q_act (identity for an uncoupled robot)."""
     return np.eye(robot.n) if robot.coupling is None else robot.coupling
@@ -223,17 +240,12 @@ def _mujoco_checks(robot, model, mujoco, reference=None) -> Result:
             dM.append(rel(M, M_ref))
             dmot.append(rel(tau, tau_ref))
             continue
-        M_ref, tau_ref = reference_dynamics(robot, s.q[k], s.qd[k], s.qdd[k])
-        dM.append(rel(M, M_ref))
-        dtau.append(rel(tau, tau_ref))
+        tau_ref = compare_dynamics(robot, s, k, M, tau, dM, dtau)
         if robot.coupling is not None:
             dmot.append(rel(_mujoco_motor_torque(model, data, robot, dofs),
                             G.T @ tau_ref))
-    res.fk = max(fk)
-    res.mass_matrix = max(dM, default=np.nan)
-    res.torque = max(dtau, default=np.nan)
     res.motor_torque = max(dmot, default=np.nan)
-    return res
+    return finish(res, fk, dM, dtau)
 
 
 def _mujoco_motor_torque(model, data, robot, dofs) -> np.ndarray:
@@ -301,12 +313,8 @@ def pybullet_urdf(robot, client, directory) -> Result:
             tau = np.array(p.calculateInverseDynamics(body, *args,
                                                       physicsClientId=client))
             M = np.array(p.calculateMassMatrix(body, args[0], physicsClientId=client))
-            M_ref, tau_ref = reference_dynamics(robot, s.q[k], s.qd[k], s.qdd[k])
-            dM.append(rel(M, M_ref))
-            dtau.append(rel(tau, tau_ref))
-        res.fk = max(fk)
-        res.mass_matrix = max(dM, default=np.nan)
-        res.torque = max(dtau, default=np.nan)
+            compare_dynamics(robot, s, k, M, tau, dM, dtau)
+        finish(res, fk, dM, dtau)
     finally:
         p.removeBody(body, physicsClientId=client)
     return res
@@ -346,13 +354,8 @@ def rtb_urdf(robot, directory) -> Result:
         # (robot.base): give it in base_link's axes
         tau = arm.rne(s.q[k], s.qd[k], s.qdd[k], gravity=robot.base[:3, :3].T @ GRAVITY)
         M = arm.inertia(s.q[k])
-        M_ref, tau_ref = reference_dynamics(robot, s.q[k], s.qd[k], s.qdd[k])
-        dM.append(rel(M, M_ref))
-        dtau.append(rel(tau, tau_ref))
-    res.fk = max(fk)
-    res.mass_matrix = max(dM, default=np.nan)
-    res.torque = max(dtau, default=np.nan)
-    return res
+        compare_dynamics(robot, s, k, M, tau, dM, dtau)
+    return finish(res, fk, dM, dtau)
 
 
 def ikpy_urdf(robot, directory) -> Result:
